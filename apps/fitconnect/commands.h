@@ -1,0 +1,20 @@
+// The subcommands of the fitconnect tool. Each lives in its own cmd_*.cpp and registers itself on
+// the CLI11 app; main.cpp only dispatches and maps exceptions to exit codes.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace fitconnect::cli {
+
+/// A registered subcommand's action, run after parsing when its subcommand was given.
+using Action = std::function<int()>;
+
+Action add_reconstruct_command(CLI::App& app);
+
+/// Exit codes: 0 success, 1 internal failure, 2 bad usage or bad input.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitInternal = 1;
+inline constexpr int kExitBadInput = 2;
+
+}  // namespace fitconnect::cli

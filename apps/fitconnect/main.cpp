@@ -1,0 +1,39 @@
+// fitconnect command-line tool: parse, validate, call the library, format output.
+#include <iostream>
+#include <utility>
+#include <vector>
+
+#include "commands.h"
+#include "fitconnect/fitconnect.h"
+
+int main(int argc, char** argv) {
+  using namespace fitconnect;
+  CLI::App app{"fitconnect: turn unordered, noisy 2D points into curves (FitConnect, CGF 2018).\n"
+               "Example: fitconnect reconstruct points.xy -o curves.json",
+               "fitconnect"};
+  app.set_version_flag("--version", "fitconnect " + version());
+  app.require_subcommand(1);
+  std::vector<std::pair<CLI::App*, cli::Action>> commands;
+  auto add = [&](cli::Action action) { commands.emplace_back(app.get_subcommands({}).back(), std::move(action)); };
+  add(cli::add_reconstruct_command(app));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? cli::kExitOk : cli::kExitBadInput;
+  }
+  try {
+    for (auto& [sub, action] : commands)
+      if (sub->parsed()) return action();
+  } catch (const InvalidInput& e) {
+    std::cerr << "fitconnect: error: " << e.what() << '\n';
+    return cli::kExitBadInput;
+  } catch (const IoError& e) {
+    std::cerr << "fitconnect: error: " << e.what() << '\n';
+    return cli::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "fitconnect: internal error: " << e.what() << '\n';
+    return cli::kExitInternal;
+  }
+  return cli::kExitBadInput;
+}

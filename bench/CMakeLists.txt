@@ -1,0 +1,1 @@
+# Google Benchmark programs (issue: speed and scale)

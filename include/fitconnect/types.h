@@ -1,0 +1,118 @@
+/// \file types.h
+/// \brief The plain data types of the public API: Point, Options, Result and its parts.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace fitconnect {
+
+/// A 2D point (or vector) in double precision.
+struct Point {
+  double x = 0.0;
+  double y = 0.0;
+  friend bool operator==(const Point&, const Point&) = default;
+};
+
+/// Which reconstruction algorithm to run.
+enum class Method {
+  fitconnect,  ///< FitConnect (Ohrhallinger & Wimmer 2018): noisy input, open curves, outliers.
+  hnn_crust,   ///< HNN-Crust (Ohrhallinger et al. 2016): the noise-free base case (paper §3).
+};
+
+/// Which point the FitConnect visit loop takes next (ALGORITHM.md §5.3).
+enum class Schedule {
+  reference,  ///< REF's passes over all pending points in index order.
+  worklist,   ///< only the points whose state can still change (same decisions, less work).
+};
+
+/// What became of an input sample.
+enum class SampleClass : std::uint8_t {
+  curve,     ///< an interior vertex of a curve (two links)
+  terminus,  ///< an end of an open curve (one link)
+  corner,    ///< a sharp-corner vertex (two links, paper §4.3)
+  removed,   ///< not on any curve: outlier, redundant sample in a noisy cluster, or duplicate
+};
+
+/// Options of reconstruct(). Every field has a default: FitConnect needs no parameter.
+struct Options {
+  Method method = Method::fitconnect;  ///< the algorithm
+  bool denoise = true;  ///< move output vertices onto the blended fits (paper §4.4)
+  std::uint64_t max_passes = 99999;  ///< safety net on the visit loop (REF's cap); Stats says if hit
+  std::uint64_t max_points = 50'000'000;  ///< inputs larger than this are refused (InvalidInput)
+  unsigned threads = 0;  ///< worker threads for the parallel stages; 0 = all cores
+  Schedule schedule = Schedule::worklist;  ///< visit order of the FitConnect loop
+  /// Called now and then with the fraction of samples settled (0..1), from the calling thread.
+  std::function<void(double)> progress;
+};
+
+/// Distances of samples to their own fits, summarised over a curve (noise estimate, paper §5).
+struct NoiseSummary {
+  double max = 0.0;   ///< largest |(|q - c| - r)| over the curve's vertices' fits
+  double mean = 0.0;  ///< mean of the per-vertex noise extents e(p)
+  double rms = 0.0;   ///< root mean square of the per-vertex noise extents
+};
+
+/// One reconstructed curve: an ordered path (open) or cycle (closed) through input samples.
+struct Curve {
+  bool closed = false;
+  std::vector<std::uint32_t> indices;  ///< input indices in curve order; a cycle does not repeat
+  std::vector<Point> points;           ///< output positions, parallel to indices
+  NoiseSummary noise;                  ///< noise of the fits along this curve
+};
+
+/// Per-input-sample data.
+struct Sample {
+  static constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
+  SampleClass kind = SampleClass::removed;
+  std::uint32_t curve = none;         ///< index into Result::curves, or none
+  std::uint32_t duplicate_of = none;  ///< for a merged duplicate: the sample it was merged into
+  Point position;                     ///< output position (denoised when Options::denoise)
+  bool has_fit = false;               ///< false for duplicates and for hnn_crust
+  bool fit_is_line = false;           ///< the final fit is a straight line (degenerate circle)
+  Point fit_center;   ///< circle centre; for a line fit, the sample's projection onto the line
+  double fit_radius = 0.0;  ///< circle radius; 0 for a line fit
+  Point normal;             ///< unit normal of the fit at the sample
+  double noise = 0.0;       ///< noise extent e(p): max |(|q - c| - r)| over the fitted points
+  double rms_residual = 0.0;  ///< RMS of (|q - c| - r) over the fitted points
+};
+
+/// Counters of a run. `operations` is the paper's Table 1 column: sum of fitted neighbourhood sizes.
+struct Stats {
+  std::string method;            ///< "fitconnect" or "hnn-crust"
+  double seconds = 0.0;          ///< wall time of reconstruct()
+  std::uint64_t passes = 0;      ///< passes of the visit loop (Table 1 "# Iter")
+  std::uint64_t visits = 0;      ///< Visit(p) calls
+  std::uint64_t fits = 0;        ///< circle fits computed
+  std::uint64_t operations = 0;  ///< sum over visits of 1 + |L0| + |L1|
+  bool pass_cap_hit = false;     ///< the loop stopped at Options::max_passes
+  std::uint64_t duplicates = 0;  ///< input samples merged into an identical one
+  unsigned threads = 1;          ///< threads used
+};
+
+/// The output of reconstruct().
+struct Result {
+  std::vector<Curve> curves;    ///< every curve found, closed and open
+  std::vector<Sample> samples;  ///< one per input point, in input order
+  Stats stats;
+
+  /// Input indices that lie on no curve, ascending.
+  [[nodiscard]] std::vector<std::uint32_t> removed() const {
+    std::vector<std::uint32_t> out;
+    for (std::uint32_t i = 0; i < samples.size(); ++i)
+      if (samples[i].kind == SampleClass::removed) out.push_back(i);
+    return out;
+  }
+};
+
+/// "fitconnect" / "hnn-crust".
+std::string to_string(Method method);
+/// "curve" / "terminus" / "corner" / "removed".
+std::string to_string(SampleClass kind);
+/// Parses "fitconnect", "hnn-crust" or "hnn_crust"; throws InvalidInput otherwise.
+Method parse_method(const std::string& text);
+
+}  // namespace fitconnect

@@ -1,0 +1,177 @@
+// Hyper circle fit, ALGORITHM.md §3. We solve Chernov's characteristic polynomial on centred,
+// normalised moments (so every threshold is dimensionless), with an eigen-solver fallback, and
+// use a proper line mode for (near-)collinear input instead of REF's ad-hoc circle (§3.3, §11.5).
+#include "core/circle_fit.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/geometry.h"
+
+namespace fitconnect::detail {
+namespace {
+
+// A circle of normalised radius above this is treated as a line (ALGORITHM.md §3.2 step 5).
+constexpr double kLineRadius = 1e7;
+
+struct Moments {
+  double mxx = 0, myy = 0, mxy = 0, mxz = 0, myz = 0, mzz = 0;
+};
+
+template <class Get>
+CircleFit fit_impl(std::size_t n, Get get) {
+  CircleFit fit;
+  if (n == 0) return fit;
+  double cx = 0, cy = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Point q = get(i);
+    cx += q.x;
+    cy += q.y;
+  }
+  cx /= static_cast<double>(n);
+  cy /= static_cast<double>(n);
+  double ss = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Point q = get(i);
+    ss += (q.x - cx) * (q.x - cx) + (q.y - cy) * (q.y - cy);
+  }
+  const double scale = std::sqrt(ss / static_cast<double>(n));
+  // All points coincide (to the precision of their coordinates): no fit is defined.
+  const double magnitude = std::max({std::abs(cx), std::abs(cy), std::numeric_limits<double>::min()});
+  if (!(scale > 1e-14 * magnitude) || !std::isfinite(scale)) return fit;
+
+  Moments m;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Point q = get(i);
+    const double x = (q.x - cx) / scale, y = (q.y - cy) / scale, z = x * x + y * y;
+    m.mxx += x * x;
+    m.myy += y * y;
+    m.mxy += x * y;
+    m.mxz += x * z;
+    m.myz += y * z;
+    m.mzz += z * z;
+  }
+  const double inv = 1.0 / static_cast<double>(n);
+  m.mxx *= inv, m.myy *= inv, m.mxy *= inv, m.mxz *= inv, m.myz *= inv, m.mzz *= inv;
+  const double mz = m.mxx + m.myy;  // = 1 after normalisation
+  const double cov_xy = m.mxx * m.myy - m.mxy * m.mxy;
+
+  auto make_line = [&] {
+    // Principal direction of the centred covariance.
+    const double angle = 0.5 * std::atan2(2.0 * m.mxy, m.mxx - m.myy);
+    fit.valid = true;
+    fit.is_line = true;
+    fit.center = {cx, cy};
+    fit.radius = 0.0;
+    fit.direction = {std::cos(angle), std::sin(angle)};
+    return fit;
+  };
+  // Exactly collinear (the smaller covariance eigenvalue vanishes).
+  if (cov_xy <= 1e-24) return make_line();
+
+  // Chernov's polynomial P(eta) = 4 eta^4 + A2 eta^2 + A1 eta + A0 (ALGORITHM.md §3.3); its
+  // smallest non-negative root is the Hyper eigenvalue. Newton from 0 reaches it monotonically.
+  const double var_z = m.mzz - mz * mz;
+  const double a2 = 4.0 * cov_xy - 3.0 * mz * mz - m.mzz;
+  const double a1 = var_z * mz + 4.0 * cov_xy * mz - m.mxz * m.mxz - m.myz * m.myz;
+  const double a0 = m.mxz * (m.mxz * m.myy - m.myz * m.mxy) +
+                    m.myz * (m.myz * m.mxx - m.mxz * m.mxy) - var_z * cov_xy;
+  auto poly = [&](double e) { return a0 + e * (a1 + e * (a2 + 4.0 * e * e)); };
+  double eta = 0.0;
+  double value = poly(eta);
+  bool ok = true;
+  for (int iter = 0; iter < 99; ++iter) {
+    const double deriv = a1 + eta * (2.0 * a2 + 16.0 * eta * eta);
+    if (deriv == 0.0) break;
+    const double next = eta - value / deriv;
+    if (!std::isfinite(next)) { ok = false; break; }
+    const double next_value = poly(next);
+    if (std::abs(next_value) >= std::abs(value) || next == eta) break;
+    eta = next;
+    value = next_value;
+  }
+  if (!(eta >= 0.0) || std::abs(value) > 1e-9 * (1.0 + std::abs(a0) + std::abs(a1))) ok = false;
+  if (!ok) {
+    // Fallback: the generalised eigenproblem M w = eta N_H w, smallest positive eta (§3.1).
+    Eigen::Matrix4d mm;
+    mm << m.mzz, m.mxz, m.myz, mz, m.mxz, m.mxx, m.mxy, 0, m.myz, m.mxy, m.myy, 0, mz, 0, 0, 1;
+    Eigen::Matrix4d n_inv;
+    n_inv << 0, 0, 0, 0.5, 0, 1, 0, 0, 0, 0, 1, 0, 0.5, 0, 0, -2.0 * mz;
+    Eigen::EigenSolver<Eigen::Matrix4d> solver(n_inv * mm);
+    double best = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < 4; ++i) {
+      const auto ev = solver.eigenvalues()[i];
+      if (std::abs(ev.imag()) < 1e-12 && ev.real() > -1e-15 && ev.real() < best) best = ev.real();
+    }
+    if (!std::isfinite(best)) return make_line();
+    eta = std::max(best, 0.0);
+  }
+  const double det = eta * eta - eta * mz + cov_xy;
+  if (std::abs(det) < 1e-14) return make_line();
+  const double a = (m.mxz * (m.myy - eta) - m.myz * m.mxy) / (2.0 * det);
+  const double b = (m.myz * (m.mxx - eta) - m.mxz * m.mxy) / (2.0 * det);
+  const double r2 = a * a + b * b + mz - 2.0 * eta;
+  if (!std::isfinite(r2) || r2 <= 0.0) return make_line();
+  const double r = std::sqrt(r2);
+  if (r > kLineRadius) return make_line();
+  fit.valid = true;
+  fit.is_line = false;
+  fit.center = {cx + a * scale, cy + b * scale};
+  fit.radius = r * scale;
+  return fit;
+}
+
+}  // namespace
+
+Point CircleFit::project(Point q) const {
+  if (is_line) return center + dot(q - center, direction) * direction;
+  const Point d = q - center;
+  const double len = norm(d);
+  if (len == 0.0) return center;
+  return center + (radius / len) * d;
+}
+
+Point CircleFit::normal_at(Point q) const {
+  if (is_line) return perp(direction);
+  const Point d = q - center;
+  const double len = norm(d);
+  if (len == 0.0) return {0.0, 0.0};
+  return (1.0 / len) * d;
+}
+
+double CircleFit::coordinate(Point p, Point q) const {
+  if (is_line) return dot(direction, q - p);
+  const Point a = p - center, b = q - center;
+  return std::atan2(cross(a, b), dot(a, b));
+}
+
+double CircleFit::residual(Point q) const {
+  if (is_line) return dot(perp(direction), q - center);
+  return distance(q, center) - radius;
+}
+
+CircleFit fit_circle(std::span<const Point> points) {
+  return fit_impl(points.size(), [&](std::size_t i) { return points[i]; });
+}
+
+CircleFit fit_circle(std::span<const Point> points, std::span<const std::uint32_t> indices) {
+  return fit_impl(indices.size(), [&](std::size_t i) { return points[indices[i]]; });
+}
+
+FitResiduals residuals(const CircleFit& fit, std::span<const Point> points,
+                       std::span<const std::uint32_t> indices) {
+  FitResiduals out;
+  if (!fit.valid || indices.empty()) return out;
+  double sum = 0.0;
+  for (std::uint32_t i : indices) {
+    const double r = fit.residual(points[i]);
+    out.max_abs = std::max(out.max_abs, std::abs(r));
+    sum += r * r;
+  }
+  out.rms = std::sqrt(sum / static_cast<double>(indices.size()));
+  return out;
+}
+
+}  // namespace fitconnect::detail

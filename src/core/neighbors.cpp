@@ -1,0 +1,108 @@
+// The only file that includes nanoflann (Debian's 1.4.3 API).
+#include "core/neighbors.h"
+
+#include <algorithm>
+#include <nanoflann.hpp>
+#include <utility>
+
+namespace fitconnect::detail {
+
+namespace {
+struct Cloud {
+  std::span<const Point> pts;
+  [[nodiscard]] std::size_t kdtree_get_point_count() const { return pts.size(); }
+  [[nodiscard]] double kdtree_get_pt(std::size_t i, std::size_t dim) const {
+    return dim == 0 ? pts[i].x : pts[i].y;
+  }
+  template <class BBox>
+  bool kdtree_get_bbox(BBox&) const {
+    return false;
+  }
+};
+using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>,
+                                                 Cloud, 2, std::uint32_t>;
+}  // namespace
+
+struct NeighborIndex::Impl {
+  Cloud cloud;
+  Tree tree;
+  explicit Impl(std::span<const Point> p)
+      : cloud{p}, tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10)) {
+    if (!p.empty()) tree.buildIndex();
+  }
+};
+
+NeighborIndex::NeighborIndex(std::span<const Point> points)
+    : points_(points), impl_(std::make_unique<Impl>(points)) {}
+NeighborIndex::~NeighborIndex() = default;
+NeighborIndex::NeighborIndex(NeighborIndex&&) noexcept = default;
+NeighborIndex& NeighborIndex::operator=(NeighborIndex&&) noexcept = default;
+
+std::vector<std::uint32_t> NeighborIndex::nearest(Point query, std::size_t k) const {
+  const std::size_t n = points_.size();
+  k = std::min(k, n);
+  std::vector<std::uint32_t> out;
+  if (k == 0) return out;
+  const double q[2] = {query.x, query.y};
+  // Ask for one more than needed: if the extra one is strictly farther than the k-th, the k
+  // nearest are unambiguous; otherwise collect the whole tie shell by a radius search.
+  const std::size_t m = std::min(k + 1, n);
+  std::vector<std::uint32_t> idx(m);
+  std::vector<double> d2(m);
+  const std::size_t found = impl_->tree.knnSearch(q, m, idx.data(), d2.data());
+  idx.resize(found);
+  d2.resize(found);
+  std::vector<std::pair<double, std::uint32_t>> cand(found);
+  for (std::size_t i = 0; i < found; ++i) cand[i] = {d2[i], idx[i]};
+  std::sort(cand.begin(), cand.end());
+  if (found > k && cand[k].first == cand[k - 1].first) {
+    // A tie straddles the boundary: gather every sample within the boundary distance.
+    const double shell = cand[k - 1].first;
+    std::vector<std::pair<std::uint32_t, double>> matches;
+    nanoflann::SearchParams params;
+    params.sorted = false;
+    // nanoflann's radius test is strict, so widen it by a hair and filter exactly below.
+    const double radius = shell + std::max(shell * 1e-12, std::numeric_limits<double>::min());
+    impl_->tree.radiusSearch(q, radius, matches, params);
+    cand.clear();
+    for (const auto& [i, d] : matches) {
+      const double exact = (points_[i].x - query.x) * (points_[i].x - query.x) +
+                           (points_[i].y - query.y) * (points_[i].y - query.y);
+      if (exact <= shell) cand.emplace_back(exact, i);
+    }
+    std::sort(cand.begin(), cand.end());
+  }
+  out.reserve(k);
+  for (std::size_t i = 0; i < k && i < cand.size(); ++i) out.push_back(cand[i].second);
+  return out;
+}
+
+std::vector<std::uint32_t> NeighborIndex::nearest_others(std::uint32_t self, std::size_t k) const {
+  const std::size_t n = points_.size();
+  k = std::min(k, n > 0 ? n - 1 : 0);
+  if (k == 0) return {};
+  std::vector<std::uint32_t> out = nearest(points_[self], k + 1);
+  // If self is not among the k+1 nearest, k+1 duplicates of lower index precede it: drop the last.
+  auto it = std::find(out.begin(), out.end(), self);
+  if (it != out.end()) out.erase(it);
+  else out.pop_back();
+  return out;
+}
+
+void GrowingNeighbors::grow_to(const NeighborIndex& index, std::uint32_t self, std::size_t k) {
+  k = std::min(k, index.size() > 0 ? index.size() - 1 : 0);
+  if (k > cache_.size()) {
+    const std::size_t fetch = std::min(std::max<std::size_t>({k, 2 * cache_.size(), 8}),
+                                       index.size() - 1);
+    cache_ = index.nearest_others(self, fetch);
+  }
+  size_ = std::max(size_, k);
+}
+
+bool GrowingNeighbors::grow(const NeighborIndex& index, std::uint32_t self) {
+  if (exhausted(index)) return false;
+  grow_to(index, self, size_ + 1);
+  return true;
+}
+
+}  // namespace fitconnect::detail

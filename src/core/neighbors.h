@@ -1,0 +1,57 @@
+// Nearest-neighbour queries on the samples: a k-d tree (nanoflann, hidden in neighbors.cpp) and
+// the growing per-sample lists K(p) that FitConnect extends one neighbour at a time (§4.1).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "fitconnect/types.h"
+
+namespace fitconnect::detail {
+
+/// A static k-d tree over a point set. Results are ordered by (squared distance, index), so ties
+/// are broken deterministically by the smaller index (ALGORITHM.md §7.3).
+class NeighborIndex {
+ public:
+  explicit NeighborIndex(std::span<const Point> points);
+  ~NeighborIndex();
+  NeighborIndex(NeighborIndex&&) noexcept;
+  NeighborIndex& operator=(NeighborIndex&&) noexcept;
+
+  [[nodiscard]] std::size_t size() const { return points_.size(); }
+  [[nodiscard]] std::span<const Point> points() const { return points_; }
+
+  /// The min(k, N) samples nearest to `query`, by (squared distance, index).
+  [[nodiscard]] std::vector<std::uint32_t> nearest(Point query, std::size_t k) const;
+  /// The min(k, N - 1) samples nearest to sample `self`, self excluded (duplicates of it included).
+  [[nodiscard]] std::vector<std::uint32_t> nearest_others(std::uint32_t self, std::size_t k) const;
+
+ private:
+  struct Impl;
+  std::span<const Point> points_;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// K(p): the growing list of a sample's nearest other samples, sorted, append-only. It fetches
+/// neighbours from the tree in doubling batches, so growing by one is amortised O(log N).
+class GrowingNeighbors {
+ public:
+  /// The current list K(p) (its first size() entries).
+  [[nodiscard]] std::span<const std::uint32_t> list() const { return {cache_.data(), size_}; }
+  [[nodiscard]] std::size_t size() const { return size_; }
+  [[nodiscard]] std::uint32_t operator[](std::size_t j) const { return cache_[j]; }
+  /// True when K(p) holds every other sample.
+  [[nodiscard]] bool exhausted(const NeighborIndex& index) const { return size_ + 1 >= index.size(); }
+  /// Extends K(p) to min(k, N - 1) entries.
+  void grow_to(const NeighborIndex& index, std::uint32_t self, std::size_t k);
+  /// Appends the next nearest sample; false when already exhausted.
+  bool grow(const NeighborIndex& index, std::uint32_t self);
+
+ private:
+  std::vector<std::uint32_t> cache_;  // prefetched neighbours, sorted; first size_ are K(p)
+  std::size_t size_ = 0;
+};
+
+}  // namespace fitconnect::detail

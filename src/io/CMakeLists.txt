@@ -1,0 +1,2 @@
+# io module sources are added here
+target_sources(fitconnect PRIVATE)

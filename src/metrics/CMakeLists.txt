@@ -1,0 +1,2 @@
+# metrics module sources are added here
+target_sources(fitconnect PRIVATE)

@@ -1,0 +1,1 @@
+# cairo renderer (issue: pictures)

@@ -1,0 +1,2 @@
+# sample module sources are added here
+target_sources(fitconnect PRIVATE)
