@@ -1,0 +1,77 @@
+// Point sets built in code for the tests ("#P by 2" as std::vector<Point>). Seeded, and noise is
+// derived from the raw std::mt19937_64 output, so the sets are identical on every platform.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include "fitconnect/types.h"
+
+namespace fitconnect::test {
+
+/// A uniform double in [0, 1) from the raw engine output (not std::uniform_real_distribution,
+/// whose algorithm differs between standard libraries).
+inline double uniform01(std::mt19937_64& rng) {
+  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
+}
+
+/// n samples of a circle at equal angles, starting at angle `phase`.
+inline std::vector<Point> circle(std::size_t n, double r = 1.0, Point c = {0, 0}, double phase = 0) {
+  std::vector<Point> p(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = phase + 2 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(n);
+    p[i] = {c.x + r * std::cos(t), c.y + r * std::sin(t)};
+  }
+  return p;
+}
+
+/// n samples of an axis-aligned ellipse with semi-axes a, b, at equal parameter steps.
+inline std::vector<Point> ellipse(std::size_t n, double a, double b, Point c = {0, 0}) {
+  std::vector<Point> p(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = 2 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(n);
+    p[i] = {c.x + a * std::cos(t), c.y + b * std::sin(t)};
+  }
+  return p;
+}
+
+/// n samples of a circular arc from angle t0 to t1 (both ends included).
+inline std::vector<Point> arc(std::size_t n, double r, double t0, double t1, Point c = {0, 0}) {
+  std::vector<Point> p(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = t0 + (t1 - t0) * static_cast<double>(i) / static_cast<double>(n - 1);
+    p[i] = {c.x + r * std::cos(t), c.y + r * std::sin(t)};
+  }
+  return p;
+}
+
+/// The paper's noise model (§5): each point moves by a length uniform in [0, delta] along a
+/// uniformly random direction.
+inline void add_noise(std::vector<Point>& p, double delta, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  for (Point& q : p) {
+    const double m = delta * uniform01(rng);
+    const double a = 2 * std::numbers::pi * uniform01(rng);
+    q.x += m * std::cos(a);
+    q.y += m * std::sin(a);
+  }
+}
+
+/// Concatenation of point sets.
+inline std::vector<Point> concat(std::vector<Point> a, const std::vector<Point>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+/// A seeded permutation of the points.
+inline std::vector<Point> shuffled(std::vector<Point> p, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  for (std::size_t i = p.size(); i > 1; --i) std::swap(p[i - 1], p[rng() % i]);
+  return p;
+}
+
+}  // namespace fitconnect::test
