@@ -18,3 +18,4 @@ endfunction()
 
 
 fitconnect_add_test(neighbors_test neighbors_test.cpp)
+fitconnect_add_test(circle_fit_test circle_fit_test.cpp)

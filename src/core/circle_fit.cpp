@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
+#include <vector>
 
 #include "core/geometry.h"
 
@@ -15,6 +17,8 @@ namespace {
 
 // A circle of normalised radius above this is treated as a line (ALGORITHM.md §3.2 step 5).
 constexpr double kLineRadius = 1e7;
+// Roots of the Hyper polynomial within this (dimensionless) distance below 0 are rounded zeros.
+constexpr double kRootTolerance = 1e-10;
 
 struct Moments {
   double mxx = 0, myy = 0, mxy = 0, mxz = 0, myz = 0, mzz = 0;
@@ -92,21 +96,27 @@ CircleFit fit_impl(std::size_t n, Get get) {
     eta = next;
     value = next_value;
   }
-  if (!(eta >= 0.0) || std::abs(value) > 1e-9 * (1.0 + std::abs(a0) + std::abs(a1))) ok = false;
+  // For exact data the root is 0, and rounding in a0 can put it a hair below 0 (Newton then steps
+  // left). That is still the root we want; only a clearly negative eta is the wrong root.
+  if (!(eta >= -kRootTolerance) || std::abs(value) > 1e-9 * (1.0 + std::abs(a0) + std::abs(a1)))
+    ok = false;
   if (!ok) {
     // Fallback: the generalised eigenproblem M w = eta N_H w, smallest positive eta (§3.1).
     Eigen::Matrix4d mm;
     mm << m.mzz, m.mxz, m.myz, mz, m.mxz, m.mxx, m.mxy, 0, m.myz, m.mxy, m.myy, 0, mz, 0, 0, 1;
     Eigen::Matrix4d n_inv;
     n_inv << 0, 0, 0, 0.5, 0, 1, 0, 0, 0, 0, 1, 0, 0.5, 0, 0, -2.0 * mz;
-    Eigen::EigenSolver<Eigen::Matrix4d> solver(n_inv * mm);
-    double best = std::numeric_limits<double>::infinity();
+    // N_H has one negative eigenvalue, so exactly one eta is negative (order 1): the Hyper root is
+    // the second-smallest real eigenvalue, whose computed value may be a rounding below 0.
+    Eigen::EigenSolver<Eigen::Matrix4d> solver(n_inv * mm, false);
+    std::vector<double> real;
     for (int i = 0; i < 4; ++i) {
       const auto ev = solver.eigenvalues()[i];
-      if (std::abs(ev.imag()) < 1e-12 && ev.real() > -1e-15 && ev.real() < best) best = ev.real();
+      if (std::abs(ev.imag()) <= 1e-9 * (1.0 + std::abs(ev.real()))) real.push_back(ev.real());
     }
-    if (!std::isfinite(best)) return make_line();
-    eta = std::max(best, 0.0);
+    std::sort(real.begin(), real.end());
+    if (real.size() < 2 || !std::isfinite(real[1])) return make_line();
+    eta = std::max(real[1], 0.0);
   }
   const double det = eta * eta - eta * mz + cov_xy;
   if (std::abs(det) < 1e-14) return make_line();
@@ -133,8 +143,11 @@ Point CircleFit::project(Point q) const {
   return center + (radius / len) * d;
 }
 
+// A line's normal is `direction` turned clockwise, so that on lines as on circles the coordinate
+// grows along perp(normal): a line behaves like the limit of a circle whose centre lies on the
+// side opposite to the normal.
 Point CircleFit::normal_at(Point q) const {
-  if (is_line) return perp(direction);
+  if (is_line) return {direction.y, -direction.x};
   const Point d = q - center;
   const double len = norm(d);
   if (len == 0.0) return {0.0, 0.0};
@@ -144,11 +157,13 @@ Point CircleFit::normal_at(Point q) const {
 double CircleFit::coordinate(Point p, Point q) const {
   if (is_line) return dot(direction, q - p);
   const Point a = p - center, b = q - center;
-  return std::atan2(cross(a, b), dot(a, b));
+  const double angle = std::atan2(cross(a, b), dot(a, b));
+  // atan2(-0, negative) is -pi; the range is (-pi, pi], so the antipode is always +pi.
+  return angle == -std::numbers::pi ? std::numbers::pi : angle;
 }
 
 double CircleFit::residual(Point q) const {
-  if (is_line) return dot(perp(direction), q - center);
+  if (is_line) return dot(Point{direction.y, -direction.x}, q - center);
   return distance(q, center) - radius;
 }
 

@@ -19,12 +19,14 @@ struct CircleFit {
 
   /// Orthogonal projection of q onto the fit. For q at the centre, returns the centre.
   [[nodiscard]] Point project(Point q) const;
-  /// Unit normal of the fit at (the projection of) q; pointing away from the centre for circles.
+  /// Unit normal of the fit at (the projection of) q; pointing away from the centre for circles,
+  /// `direction` turned clockwise for lines. On both, coordinate() grows along perp(normal).
   [[nodiscard]] Point normal_at(Point q) const;
   /// Signed position of q along the fit relative to p: for a circle the angle of q around the
   /// centre measured from the ray centre->p, in (-pi, pi]; for a line the arclength t·(q - p).
   [[nodiscard]] double coordinate(Point p, Point q) const;
-  /// |q - c| - r for a circle, the signed distance to the line otherwise.
+  /// |q - c| - r for a circle, the signed distance to the line (along normal_at) otherwise, so
+  /// that q = project(q) + residual(q) * normal_at(q).
   [[nodiscard]] double residual(Point q) const;
 };
 
