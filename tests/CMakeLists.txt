@@ -19,3 +19,4 @@ endfunction()
 
 fitconnect_add_test(neighbors_test neighbors_test.cpp)
 fitconnect_add_test(circle_fit_test circle_fit_test.cpp)
+fitconnect_add_test(hnn_crust_test hnn_crust_test.cpp)

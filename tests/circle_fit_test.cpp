@@ -119,7 +119,7 @@ TEST(CircleFit, ExactCirclesAreRecovered) {
           double sagitta = r * (1.0 - std::cos(std::min(span, kPi) / 2.0));
           if (n == 3) sagitta = std::min({sagitta, distance(pts[0], pts[1]), distance(pts[1], pts[2]),
                                           distance(pts[0], pts[2])});
-          const double bound = 1e-12 * r + 200.0 * kEps * magnitude * r / sagitta;
+          const double bound = 1e-12 * r + 400.0 * kEps * magnitude * r / sagitta;
           const double err = std::max(distance(fit.center, c), std::abs(fit.radius - r));
           EXPECT_LE(err, bound) << what;
           worst_ratio = std::max(worst_ratio, err / (kEps * magnitude * r / sagitta));

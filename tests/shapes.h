@@ -74,4 +74,13 @@ inline std::vector<Point> shuffled(std::vector<Point> p, std::uint64_t seed) {
   return p;
 }
 
+/// The permutation behind shuffled(): shuffled(p, seed)[i] == p[shuffle_order(p.size(), seed)[i]].
+inline std::vector<std::size_t> shuffle_order(std::size_t n, std::uint64_t seed) {
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  std::mt19937_64 rng(seed);
+  for (std::size_t i = n; i > 1; --i) std::swap(order[i - 1], order[rng() % i]);
+  return order;
+}
+
 }  // namespace fitconnect::test
