@@ -26,7 +26,6 @@ enum class Method {
 /// Which point the FitConnect visit loop takes next (ALGORITHM.md §5.3).
 enum class Schedule {
   reference,  ///< REF's passes over all pending points in index order.
-  worklist,   ///< only the points whose state can still change (same decisions, less work).
 };
 
 /// What became of an input sample.
@@ -44,7 +43,7 @@ struct Options {
   std::uint64_t max_passes = 99999;  ///< safety net on the visit loop (REF's cap); Stats says if hit
   std::uint64_t max_points = 50'000'000;  ///< inputs larger than this are refused (InvalidInput)
   unsigned threads = 0;  ///< worker threads for the parallel stages; 0 = all cores
-  Schedule schedule = Schedule::worklist;  ///< visit order of the FitConnect loop
+  Schedule schedule = Schedule::reference;  ///< visit order of the FitConnect loop
   /// Called now and then with the fraction of samples settled (0..1), from the calling thread.
   std::function<void(double)> progress;
 };

@@ -1,8 +1,13 @@
 # The algorithm stages (namespace fitconnect::detail). core depends on nothing else of ours.
 target_sources(fitconnect PRIVATE
   types.cpp
+  work_set.cpp
   neighbors.cpp
   circle_fit.cpp
+  fit_state.cpp
+  schedule.cpp
+  connect.cpp
+  features.cpp
   curves.cpp
   hnn_crust.cpp
   reconstruct.cpp

@@ -1,101 +1,102 @@
-// reconstruct(): validate, normalise, merge duplicates, connect (FitConnect or HNN-Crust), order
-// the curves, check the guarantees, and map everything back to the caller's frame and indices.
-#include <algorithm>
+// reconstruct(): a short orchestration that follows the paper.
+//   §9 prepare the input (unit frame, duplicates merged)
+//   §3 HNN-Crust, or §4 FitConnect's Algorithm 1 (visit loop with termini, corners, outliers)
+//   order the curves and check the manifold guarantees
+//   map everything back to the caller's frame and indices
 #include <chrono>
 #include <cmath>
-#include <numeric>
 
+#include "core/connect.h"
 #include "core/curves.h"
 #include "core/geometry.h"
 #include "core/hnn_crust.h"
 #include "core/neighbors.h"
+#include "core/work_set.h"
 #include "fitconnect/fitconnect.h"
 
 namespace fitconnect {
 namespace {
 
-using detail::kNone;
-using detail::operator-;
-using detail::operator*;
+using namespace detail;
 
-/// The input mapped to a unit frame (bounding-box centre at 0, diagonal 1) with exact duplicates
-/// merged (ALGORITHM.md §9.1 and §9.5): thresholds and tie-breaks then do not depend on scale.
-struct WorkSet {
-  Point center;
-  double scale = 1.0;                    // original = center + scale * work
-  std::vector<Point> points;             // distinct samples, work frame
-  std::vector<std::uint32_t> original;   // distinct sample -> its input index (the smallest)
-  std::vector<std::uint32_t> unique_of;  // input index -> distinct sample
+/// What a connectivity method produced on the distinct samples.
+struct Connection {
+  Links links;
+  std::vector<State> state;   // empty for HNN-Crust
+  std::vector<PointFit> fit;  // empty for HNN-Crust
 };
 
-void validate(std::span<const Point> input, const Options& options) {
-  if (input.size() > options.max_points)
-    throw InvalidInput("input has " + std::to_string(input.size()) +
-                       " points, more than the limit of " + std::to_string(options.max_points) +
-                       " (Options::max_points, CLI --max-points)");
-  if (input.size() >= Sample::none)
-    throw InvalidInput("input has too many points for 32-bit indices");
-  for (std::size_t i = 0; i < input.size(); ++i)
-    if (!std::isfinite(input[i].x) || !std::isfinite(input[i].y))
-      throw InvalidInput("point " + std::to_string(i) + " has a NaN or infinite coordinate");
+Connection run_fitconnect(const NeighborIndex& index, const Options& options, Stats& stats) {
+  Connection out;
+  const std::size_t n = index.size();
+  if (n < 3) {
+    // Too few samples for a fit (§9.2): two distinct samples make one open edge.
+    out.links.assign(n, {kNone, kNone});
+    out.state.assign(n, State::removed);
+    if (n == 2) {
+      out.links[0][0] = 1;
+      out.links[1][0] = 0;
+      out.state = {State::terminus, State::terminus};
+    }
+    out.fit.resize(n);
+    return out;
+  }
+  ConnectState st(index, make_schedule(options.schedule, n, options.max_passes));
+  run_visit_loop(st, options.progress);
+  check_invariants(st, "reconstruction");
+  stats.passes = st.pending->passes() - (st.counters.stalled ? 1 : 0);
+  stats.visits = st.counters.visits;
+  stats.fits = st.counters.fits;
+  stats.operations = st.counters.operations;
+  stats.pass_cap_hit = st.pending->cap_hit();
+  out.links = std::move(st.links);
+  out.state = std::move(st.state);
+  out.fit = std::move(st.fit);
+  return out;
 }
 
-WorkSet make_work_set(std::span<const Point> input) {
-  WorkSet w;
-  const auto n = static_cast<std::uint32_t>(input.size());
-  w.unique_of.assign(n, 0);
-  if (n == 0) return w;
-  double x0 = input[0].x, x1 = x0, y0 = input[0].y, y1 = y0;
-  for (const Point& p : input) {
-    x0 = std::min(x0, p.x), x1 = std::max(x1, p.x);
-    y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
-  }
-  w.center = {0.5 * x0 + 0.5 * x1, 0.5 * y0 + 0.5 * y1};
-  const double diag = std::hypot(x1 - x0, y1 - y0);
-  w.scale = diag > 0 && std::isfinite(diag) ? diag : 1.0;
-  // Exact duplicates: sort indices by coordinates; each run maps to its smallest index.
-  std::vector<std::uint32_t> order(n);
-  std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-    if (input[a].x != input[b].x) return input[a].x < input[b].x;
-    if (input[a].y != input[b].y) return input[a].y < input[b].y;
-    return a < b;
-  });
-  std::vector<std::uint32_t> representative(n);
-  for (std::uint32_t j = 0; j < n; ++j) {
-    const std::uint32_t i = order[j];
-    representative[i] = (j > 0 && input[order[j - 1]] == input[i]) ? representative[order[j - 1]] : i;
-  }
-  // Distinct samples keep input order, so index-order-dependent rules see the caller's order.
-  for (std::uint32_t i = 0; i < n; ++i) {
-    if (representative[i] != i) continue;
-    w.unique_of[i] = static_cast<std::uint32_t>(w.points.size());
-    w.original.push_back(i);
-    w.points.push_back((1.0 / w.scale) * (input[i] - w.center));
-  }
-  for (std::uint32_t i = 0; i < n; ++i) w.unique_of[i] = w.unique_of[representative[i]];
-  return w;
+/// Signed area of a closed polygon (positive when counter-clockwise).
+double signed_area(const std::vector<std::uint32_t>& cycle, std::span<const Point> pts) {
+  double a = 0.0;
+  for (std::size_t i = 0; i < cycle.size(); ++i)
+    a += cross(pts[cycle[i]], pts[cycle[(i + 1) % cycle.size()]]);
+  return 0.5 * a;
+}
+
+void fill_sample_fit(Sample& s, const PointFit& f, std::uint32_t u, const WorkSet& work) {
+  if (!f.exists()) return;
+  const CircleFit& c = f.circle;
+  const Point p = work.points[u];
+  std::vector<std::uint32_t> members{u};
+  members.insert(members.end(), f.side[0].begin(), f.side[0].end());
+  members.insert(members.end(), f.side[1].begin(), f.side[1].end());
+  const FitResiduals res = residuals(c, work.points, members);
+  s.has_fit = true;
+  s.fit_is_line = c.is_line;
+  s.fit_center = work.to_original(c.is_line ? c.project(p) : c.center);
+  s.fit_radius = c.is_line ? 0.0 : c.radius * work.scale;
+  s.normal = c.normal_at(p);
+  s.noise = res.max_abs * work.scale;
+  s.rms_residual = res.rms * work.scale;
 }
 
 }  // namespace
 
 Result reconstruct(std::span<const Point> input, const Options& options) {
   const auto start = std::chrono::steady_clock::now();
-  validate(input, options);
+  validate_input(input, options.max_points);
   const WorkSet work = make_work_set(input);
-  const detail::NeighborIndex index(work.points);
+  const NeighborIndex index(work.points);
 
-  detail::Links links;
   Result result;
   result.stats.method = to_string(options.method);
+  result.stats.threads = 1;
+  Connection conn;
   switch (options.method) {
-    case Method::hnn_crust:
-      links = detail::hnn_crust(index);
-      break;
-    case Method::fitconnect:
-      throw InvalidInput("method fitconnect is not implemented yet; use hnn-crust");
+    case Method::hnn_crust: conn.links = hnn_crust(index); break;
+    case Method::fitconnect: conn = run_fitconnect(index, options, result.stats); break;
   }
-  const auto chains = detail::extract_chains(links);
+  auto chains = extract_chains(conn.links);
 
   // Per-sample data in the caller's indices; duplicates point at their representative.
   const auto n = static_cast<std::uint32_t>(input.size());
@@ -103,27 +104,41 @@ Result reconstruct(std::span<const Point> input, const Options& options) {
   for (std::uint32_t i = 0; i < n; ++i) {
     Sample& s = result.samples[i];
     s.position = input[i];
-    const std::uint32_t rep = work.original[work.unique_of[i]];
+    const std::uint32_t u = work.unique_of[i];
+    const std::uint32_t rep = work.original[u];
     if (rep != i) {
       s.duplicate_of = rep;
       ++result.stats.duplicates;
+    } else if (!conn.fit.empty()) {
+      fill_sample_fit(s, conn.fit[u], u, work);
     }
   }
-  for (const auto& chain : chains) {
+  for (auto& chain : chains) {
+    // Closed curves wind counter-clockwise, starting at their smallest index.
+    if (chain.closed && signed_area(chain.vertices, work.points) < 0)
+      std::reverse(chain.vertices.begin() + 1, chain.vertices.end());
     Curve curve;
     curve.closed = chain.closed;
     const auto curve_id = static_cast<std::uint32_t>(result.curves.size());
+    double sum = 0.0, sum2 = 0.0;
     for (std::uint32_t u : chain.vertices) {
       const std::uint32_t i = work.original[u];
-      curve.indices.push_back(i);
       Sample& s = result.samples[i];
       s.curve = curve_id;
-      s.kind = detail::degree(links, u) == 2 ? SampleClass::curve : SampleClass::terminus;
+      const bool corner = !conn.state.empty() && conn.state[u] == State::corner;
+      s.kind = corner ? SampleClass::corner
+               : degree(conn.links, u) == 2 ? SampleClass::curve : SampleClass::terminus;
+      curve.indices.push_back(i);
       curve.points.push_back(s.position);
+      curve.noise.max = std::max(curve.noise.max, s.noise);
+      sum += s.noise;
+      sum2 += s.noise * s.noise;
     }
+    const auto m = static_cast<double>(chain.vertices.size());
+    curve.noise.mean = sum / m;
+    curve.noise.rms = std::sqrt(sum2 / m);
     result.curves.push_back(std::move(curve));
   }
-  result.stats.threads = 1;
   result.stats.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

@@ -1,0 +1,369 @@
+#include "core/connect.h"
+
+#include <algorithm>
+#include <string>
+
+#include "core/features.h"
+#include "fitconnect/errors.h"
+
+namespace fitconnect::detail {
+namespace {
+
+bool contains(const std::vector<std::uint32_t>& v, std::uint32_t x) {
+  return std::find(v.begin(), v.end(), x) != v.end();
+}
+
+/// One end of a removed link: put it back into play (§5.5). A CORNER dissolves completely (it
+/// needs both partners); a CURVE or TERMINUS becomes CONFORMING. A corner must keep two CURVE
+/// partners (§4.5 rule 1), so a corner next to a point that stops being CURVE dissolves at once,
+/// rather than waiting for a propagation that may never look at it (it need not be a referrer of
+/// anything in Q). REF leaves such corners until Q reaches them; this keeps G3 after every visit.
+void lost_link(ConnectState& st, std::uint32_t x) {
+  const State s = st.state[x];
+  if (s == State::corner) {
+    st.set_state(x, State::nonconforming);
+    for (int i = 0; i < 2; ++i) {
+      const std::uint32_t r = st.links[x][i];
+      if (r == kNone) continue;
+      st.links[x][i] = kNone;
+      st.links[r][st.slot_of(r, x)] = kNone;
+      lost_link(st, r);
+    }
+    st.affected.insert(x);
+  } else if (s == State::curve || s == State::terminus) {
+    st.set_state(x, State::conforming);
+    for (std::uint32_t r : st.links[x])
+      if (r != kNone && st.state[r] == State::corner) lost_link(st, r);
+  }
+}
+
+/// F1: the farthest neighbour on side i that has p in its own fit and its slot facing p free.
+std::uint32_t farthest_consistent_neighbour(const ConnectState& st, std::uint32_t p, int i) {
+  const auto& list = st.fit[p].side[i];
+  for (std::size_t j = list.size(); j-- > 0;) {
+    const std::uint32_t q = list[j];
+    const State s = st.state[q];
+    if (s != State::conforming && s != State::terminus && s != State::curve) continue;
+    const int jq = st.fit[q].side_of(p);
+    if (jq < 0) continue;
+    if (s == State::curve) {
+      if (st.slot_of(q, p) < 0) continue;  // a CURVE point never accepts a new partner
+    } else if (st.links[q][jq] != kNone && st.links[q][jq] != p) {
+      continue;
+    }
+    return q;
+  }
+  return kNone;
+}
+
+/// Purge(x, s) (F6): cut every fixed curve point in L_s(x) that is not on x's own chain.
+void purge(ConnectState& st, std::uint32_t x, int s) {
+  const std::vector<std::uint32_t> list = st.fit[x].side[s];
+  const auto walked = chain(st, x, s, list);
+  for (std::uint32_t y : list)
+    if (is_on_curve(st.state[y]) && !contains(walked, y)) unlink_all(st, y);
+}
+
+/// F: UpdateFarthestConsistentNeighbors and the rules that follow it (§5.4 F1-F7).
+void update_links(ConnectState& st, std::uint32_t p) {
+  const std::uint32_t cand[2] = {farthest_consistent_neighbour(st, p, 0),
+                                 farthest_consistent_neighbour(st, p, 1)};
+  // F2: drop partners that are no longer candidates.
+  for (int s = 0; s < 2; ++s) {
+    const std::uint32_t t = st.links[p][s];
+    if (t != kNone && t != cand[0] && t != cand[1]) unlink_one(st, p, s);
+  }
+  // F3: add the new links.
+  for (int i = 0; i < 2; ++i) {
+    const std::uint32_t c = cand[i];
+    if (c == kNone || st.slot_of(p, c) >= 0) continue;
+    const int jc = st.fit[c].side_of(p);
+    const int sp = st.free_slot(p);
+    if (sp < 0 || jc < 0 || st.links[c][jc] != kNone) continue;  // cannot happen after F1/F2
+    st.link(p, sp, c, jc);
+    if (st.degree(p) == 2) {
+      st.set_state(p, State::curve);
+      st.affected.insert(p);
+    }
+    if (st.degree(c) == 2) {
+      st.set_state(c, State::curve);
+      st.affected.insert(c);
+    }
+  }
+  // F4: slot i must hold the partner from side list i.
+  for (int s = 0; s < 2; ++s) {
+    const std::uint32_t t = st.links[p][s];
+    if (t != kNone && st.fit[p].side_of(t) != s) {
+      std::swap(st.links[p][0], st.links[p][1]);
+      break;
+    }
+  }
+  // F5: redundant points between p and a partner on both their arcs (REF's restricted rule).
+  for (int i = 0; i < 2; ++i) {
+    const std::uint32_t q = st.links[p][i];
+    if (q == kNone) continue;
+    const int rq = st.fit[p].rank_in(i, q);
+    const int jq = st.fit[q].side_of(p);
+    if (rq < 0 || jq < 0) continue;
+    const int rp = st.fit[q].rank_in(jq, p);
+    const auto& a_list = st.fit[p].side[i];
+    const auto& b_list = st.fit[q].side[jq];
+    std::vector<std::uint32_t> redundant;
+    for (int a = 0; a < rq; ++a) {
+      const std::uint32_t x = a_list[a];
+      if (is_pending(st.state[x]) &&
+          std::find(b_list.begin(), b_list.begin() + rp, x) != b_list.begin() + rp)
+        redundant.push_back(x);
+    }
+    for (std::uint32_t x : redundant) {
+      if (st.state[x] == State::conforming) unlink_all(st, x);
+      st.set_state(x, State::removed);
+    }
+  }
+  // F6: the new link wins: cut foreign curve pieces from both neighbourhoods.
+  for (int i = 0; i < 2; ++i) {
+    if (st.links[p][i] == kNone) continue;
+    purge(st, p, i);
+    const std::uint32_t q = st.links[p][i];
+    if (q == kNone || st.state[q] == State::corner) continue;
+    const int j = st.slot_of(q, p);
+    if (j >= 0) purge(st, q, j);
+  }
+  // F7: one-point obstacle — a conforming x between p and its partner whose edge jumps over p.
+  if (st.degree(p) == 1) {
+    const int s = st.links[p][0] != kNone ? 0 : 1;
+    const std::uint32_t q = st.links[p][s];
+    const int rq = st.fit[p].rank_in(s, q);
+    for (int a = 0; a < rq; ++a) {
+      const std::uint32_t x = st.fit[p].side[s][a];
+      if (st.state[x] != State::conforming) continue;
+      if (st.degree(x) == 1) {
+        const std::uint32_t y = st.links[x][0] != kNone ? st.links[x][0] : st.links[x][1];
+        if (st.fit[p].side_of(y) == 1 - s) {
+          unlink_one(st, p, s);
+          st.set_state(p, State::removed);
+        }
+      }
+      break;
+    }
+  }
+}
+
+/// G: ExistsEdgeIn — p lies under an existing edge a-b spanning its neighbourhood.
+void remove_if_inside_edge(ConnectState& st, std::uint32_t p) {
+  for (std::uint32_t t : st.links[p])
+    if (t != kNone && st.state[t] == State::curve) return;
+  const auto& l0 = st.fit[p].side[0];
+  const auto& l1 = st.fit[p].side[1];
+  auto fixed = [&](std::uint32_t x) {
+    return st.state[x] == State::curve || st.state[x] == State::corner;
+  };
+  auto clear_before = [&](const std::vector<std::uint32_t>& list, std::size_t end) {
+    for (std::size_t j = 0; j < end; ++j)
+      if (st.state[list[j]] != State::removed && st.state[list[j]] != State::unvisited) return false;
+    return true;
+  };
+  for (std::size_t ai = 0; ai < l0.size(); ++ai) {
+    const std::uint32_t a = l0[ai];
+    if (!fixed(a)) continue;
+    for (std::uint32_t b : st.links[a]) {
+      if (b == kNone || !fixed(b)) continue;
+      const int bi = st.fit[p].rank_in(1, b);
+      if (bi < 0) continue;
+      if (clear_before(l0, ai) && clear_before(l1, static_cast<std::size_t>(bi))) {
+        unlink_all(st, p);
+        st.set_state(p, State::removed);
+        return;
+      }
+    }
+  }
+}
+
+/// I: propagate Q — unlink every linked referrer of an affected point that became inconsistent.
+void propagate(ConnectState& st) {
+  while (!st.affected.empty()) {
+    auto it = st.affected.begin();
+    while (it != st.affected.end()) {
+      const std::uint32_t q = *it;
+      const auto succ = std::next(it);
+      const std::uint32_t successor = succ == st.affected.end() ? kNone : *succ;
+      st.affected.erase(it);
+      for (std::uint32_t n : st.referrers[q])
+        if (st.degree(n) > 0 && !is_consistent(st, n)) unlink_all(st, n);
+      if (successor == kNone) break;
+      it = st.affected.lower_bound(successor);
+    }
+  }
+}
+
+}  // namespace
+
+ConnectState::ConnectState(const NeighborIndex& idx, std::unique_ptr<VisitSchedule> schedule)
+    : index(idx),
+      points(idx.points()),
+      knn(idx.size()),
+      fit(idx.size()),
+      state(idx.size(), State::unvisited),
+      links(idx.size(), {kNone, kNone}),
+      referrers(idx.size()),
+      pending(std::move(schedule)) {}
+
+void ConnectState::set_state(std::uint32_t p, State s) {
+  if (state[p] == s) return;
+  const bool was = is_pending(state[p]);
+  state[p] = s;
+  changed = true;
+  if (was && !is_pending(s)) pending->erase(p);
+  if (!was && is_pending(s)) pending->insert(p);
+}
+
+void ConnectState::link(std::uint32_t p, int sp, std::uint32_t q, int sq) {
+  if (links[p][sp] != kNone || links[q][sq] != kNone || p == q)
+    throw InternalError("fitconnect internal error: linking into an occupied slot");
+  links[p][sp] = q;
+  links[q][sq] = p;
+  changed = true;
+}
+
+void unlink_one(ConnectState& st, std::uint32_t p, int i) {
+  const std::uint32_t q = st.links[p][i];
+  if (q != kNone) {
+    st.links[p][i] = kNone;
+    const int j = st.slot_of(q, p);
+    if (j >= 0) st.links[q][j] = kNone;
+    st.changed = true;
+    lost_link(st, q);
+    lost_link(st, p);
+  }
+  st.affected.insert(p);
+}
+
+void unlink_all(ConnectState& st, std::uint32_t p) {
+  for (int i = 0; i < 2; ++i)
+    if (st.links[p][i] != kNone) unlink_one(st, p, i);
+  if (st.state[p] == State::corner) st.set_state(p, State::nonconforming);
+  else if (st.state[p] == State::curve || st.state[p] == State::terminus)
+    st.set_state(p, State::conforming);
+  st.affected.insert(p);
+}
+
+std::vector<std::uint32_t> chain(const ConnectState& st, std::uint32_t p, int i,
+                                 const std::vector<std::uint32_t>& side_list) {
+  std::vector<std::uint32_t> out;
+  std::uint32_t prev = p, cur = st.links[p][i];
+  while (cur != kNone && cur != p && out.size() < side_list.size() && contains(side_list, cur)) {
+    out.push_back(cur);
+    const std::uint32_t next = st.links[cur][0] == prev ? st.links[cur][1] : st.links[cur][0];
+    prev = cur;
+    cur = next;
+  }
+  return out;
+}
+
+bool is_consistent(const ConnectState& st, std::uint32_t n) {
+  if (st.degree(n) == 0) return true;
+  if (st.state[n] == State::corner) {
+    for (std::uint32_t t : st.links[n])
+      if (t == kNone || st.state[t] != State::curve) return false;
+    return true;
+  }
+  for (int i = 0; i < 2; ++i) {
+    const std::uint32_t t = st.links[n][i];
+    if (t == kNone || st.state[t] == State::corner) continue;
+    const auto& list = st.fit[n].side[i];
+    if (!contains(list, t)) return false;  // rule 2: slot/side correspondence
+    const auto walked = chain(st, n, i, list);
+    for (std::uint32_t x : list)  // rule 3: every fixed point on this side is on n's chain
+      if (is_on_curve(st.state[x]) && !contains(walked, x)) return false;
+  }
+  return true;
+}
+
+void visit(ConnectState& st, std::uint32_t p) {
+  ++st.counters.visits;
+  // A. Snapshot of the fit (not of K(p)).
+  const PointFit previous = st.fit[p];
+  const State old = st.state[p];
+  // B. Terminus candidate, judged on the current fit before growing.
+  const std::uint32_t candidate_partner = terminus_candidate(st, p);
+
+  // C. Grow K(p) by one (two on the first visit) and refit.
+  GrowingNeighbors& knn = st.knn[p];
+  const std::size_t before = knn.size();
+  bool grew = false;
+  if (old == State::unvisited) {
+    knn.grow_to(st.index, p, 2);
+    grew = true;
+  } else if (!knn.exhausted(st.index)) {
+    grew = knn.grow(st.index, p);
+  }
+  if (grew) {
+    for (std::size_t j = before; j < knn.size(); ++j) st.referrers[knn[j]].push_back(p);
+    st.fit[p] = make_fit(st.points, p, knn.list());
+    ++st.counters.fits;
+    st.changed = true;
+    st.set_state(p, st.fit[p].conforming ? State::conforming : State::nonconforming);
+  }
+  st.counters.operations += st.fit[p].size();
+
+  if (!grew) {
+    settle_exhausted(st, p);  // D
+  } else if (candidate_partner != kNone) {
+    terminus_by_inconsistency(st, p, candidate_partner, previous);  // E
+  }
+  if (st.state[p] == State::conforming) update_links(st, p);  // F
+  if (st.state[p] == State::conforming || st.state[p] == State::nonconforming)
+    remove_if_inside_edge(st, p);  // G
+  if (st.state[p] == State::nonconforming) try_sharp_corner(st, p);  // H
+  propagate(st);  // I
+  // J. A failed larger fit keeps the last conforming fit and its links; K(p) keeps growing.
+  if (st.state[p] == State::nonconforming && old == State::conforming) {
+    st.fit[p] = previous;
+    st.set_state(p, State::conforming);
+  }
+}
+
+void run_visit_loop(ConnectState& st, const std::function<void(double)>& progress) {
+  const double n = static_cast<double>(std::max<std::size_t>(st.size(), 1));
+  std::uint64_t pass = 0;
+  while (true) {
+    const std::uint32_t p = st.pending->next();
+    if (p == kNone) break;
+    if (st.pending->passes() != pass) {
+      // A pass in which nothing changed would repeat forever (every remaining point is exhausted
+      // and stuck): stop here instead of spinning to the pass cap as REF does (§7.1).
+      if (pass > 0 && !st.changed) {
+        st.counters.stalled = true;
+        break;
+      }
+      pass = st.pending->passes();
+      st.changed = false;
+      if (progress) progress(1.0 - static_cast<double>(st.pending->pending()) / n);
+    }
+    visit(st, p);
+#ifndef NDEBUG
+    check_invariants(st, "a visit", true);
+#endif
+  }
+}
+
+void check_invariants(const ConnectState& st, const char* where, bool deep) {
+  check_links(st.links, where);
+  for (std::uint32_t p = 0; p < st.size(); ++p) {
+    const int deg = st.degree(p);
+    const State s = st.state[p];
+    auto fail = [&](const std::string& why) {
+      throw InternalError(std::string("fitconnect internal error after ") + where + ": sample " +
+                          std::to_string(p) + ": " + why + " (this is a bug; please report it)");
+    };
+    if ((s == State::curve || s == State::corner) && deg != 2) fail("a curve vertex without two links");
+    if (s == State::terminus && deg != 1) fail("a terminus without exactly one link");
+    if ((s == State::nonconforming || s == State::removed || s == State::unvisited) && deg != 0)
+      fail("an unlinkable state holds a link");
+    if (s == State::conforming && deg > 1) fail("a pending point with two links");
+    if (is_pending(s) != st.pending->contains(p)) fail("pending set out of step with the state");
+    if (deep && deg > 0 && !is_consistent(st, p)) fail("Condition 4 (G3) does not hold");
+  }
+}
+
+}  // namespace fitconnect::detail

@@ -1,0 +1,104 @@
+// Links, Condition 4 and the visit loop of FitConnect's Algorithm 1 (paper §4, ALGORITHM.md §4.4,
+// §4.5, §5). The per-point state lives in ConnectState, a plain aggregate of arrays that every
+// stage (connect, features) reads and updates; the rules of one visit are in visit().
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <set>
+#include <vector>
+
+#include "core/curves.h"
+#include "core/fit_state.h"
+#include "core/neighbors.h"
+#include "core/schedule.h"
+
+namespace fitconnect::detail {
+
+/// Per-point states (ALGORITHM.md §0; REF's names in brackets in the comments).
+enum class State : std::uint8_t {
+  unvisited,      ///< no fit yet [INITIAL]
+  conforming,     ///< current fit satisfies Condition 3; 0 or 1 link [CONFORM]
+  nonconforming,  ///< current fit fails Condition 3; no links [NONCONFORM]
+  curve,          ///< two links [MANIFOLD]
+  terminus,       ///< end of an open curve, one link [LEAF]
+  corner,         ///< sharp corner, two links, exempt from consistency [SHARP]
+  removed,        ///< discarded: redundant, outlier, obstacle [ELIMINATED]
+};
+
+/// True for the states that keep a point in the pending set U.
+inline bool is_pending(State s) {
+  return s == State::unvisited || s == State::conforming || s == State::nonconforming;
+}
+
+/// Counters of the visit loop (Table 1).
+struct ConnectCounters {
+  std::uint64_t visits = 0;
+  std::uint64_t fits = 0;
+  std::uint64_t operations = 0;  ///< Σ over visits of the fit size 1 + |L0| + |L1|
+  bool stalled = false;  ///< a whole pass changed nothing; the loop stopped (REF would spin)
+};
+
+/// Everything the visit loop knows about the samples.
+struct ConnectState {
+  ConnectState(const NeighborIndex& index, std::unique_ptr<VisitSchedule> schedule);
+
+  const NeighborIndex& index;
+  std::span<const Point> points;
+  std::vector<GrowingNeighbors> knn;                 ///< K(p)
+  std::vector<PointFit> fit;                         ///< Γ(p), L0(p), L1(p)
+  std::vector<State> state;
+  Links links;                                       ///< T0(p), T1(p)
+  std::vector<std::vector<std::uint32_t>> referrers;  ///< R(q) = {p : q ∈ K(p)}, append-only
+  std::unique_ptr<VisitSchedule> pending;            ///< U
+  std::set<std::uint32_t> affected;                  ///< Q of the current visit
+  ConnectCounters counters;
+  bool changed = false;  ///< some state or link changed during the current pass
+
+  [[nodiscard]] std::size_t size() const { return state.size(); }
+  [[nodiscard]] int degree(std::uint32_t p) const { return detail::degree(links, p); }
+  /// The slot of p holding q, or -1.
+  [[nodiscard]] int slot_of(std::uint32_t p, std::uint32_t q) const {
+    return links[p][0] == q ? 0 : links[p][1] == q ? 1 : -1;
+  }
+  /// Sets the state and keeps U in step with it.
+  void set_state(std::uint32_t p, State s);
+  /// Links p (slot sp) and q (slot sq); both slots must be free.
+  void link(std::uint32_t p, int sp, std::uint32_t q, int sq);
+  /// The first free slot of p, or -1.
+  [[nodiscard]] int free_slot(std::uint32_t p) const {
+    return links[p][0] == kNone ? 0 : links[p][1] == kNone ? 1 : -1;
+  }
+};
+
+/// UnlinkOne (§5.5): clears slot i of p at both ends, demotes the former partner, adds p to Q.
+void unlink_one(ConnectState& st, std::uint32_t p, int i);
+/// UnlinkAll (§5.5): both slots; CURVE/TERMINUS -> CONFORMING, CORNER -> NONCONFORMING; p to Q.
+void unlink_all(ConnectState& st, std::uint32_t p);
+
+/// Chain(p, i) (§4.4): walk from p through T_i(p) along the curve while inside L_i(p).
+/// `side_list` is the side list to stay in (normally L_i(p)). Returns the points visited.
+std::vector<std::uint32_t> chain(const ConnectState& st, std::uint32_t p, int i,
+                                 const std::vector<std::uint32_t>& side_list);
+
+/// True for CURVE, TERMINUS and CORNER: points fixed on a curve.
+inline bool is_on_curve(State s) {
+  return s == State::curve || s == State::terminus || s == State::corner;
+}
+
+/// Condition 4 in REF's form (§4.5, rules 1-3) for a point with at least one link.
+bool is_consistent(const ConnectState& st, std::uint32_t n);
+
+/// One visit of p: steps A-J of ALGORITHM.md §5.4.
+void visit(ConnectState& st, std::uint32_t p);
+
+/// Runs the visit loop until U is empty (or the pass cap / a stall stops it). `progress` (may be
+/// empty) is called with the settled fraction now and then.
+void run_visit_loop(ConnectState& st, const std::function<void(double)>& progress);
+
+/// Check of the invariants of §5.2 (G1, state/degree, pending set; with `deep` also G3 =
+/// Condition 4 with slot/side correspondence); throws InternalError naming the broken rule.
+void check_invariants(const ConnectState& st, const char* where, bool deep = false);
+
+}  // namespace fitconnect::detail

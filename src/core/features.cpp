@@ -1,0 +1,244 @@
+#include "core/features.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "core/geometry.h"
+
+namespace fitconnect::detail {
+namespace {
+
+/// The partner of `at` other than `from`, or kNone.
+std::uint32_t other_partner(const ConnectState& st, std::uint32_t at, std::uint32_t from) {
+  const auto& t = st.links[at];
+  if (t[0] == from) return t[1];
+  if (t[1] == from) return t[0];
+  return kNone;
+}
+
+bool contains(const std::vector<std::uint32_t>& v, std::uint32_t x) {
+  return std::find(v.begin(), v.end(), x) != v.end();
+}
+
+}  // namespace
+
+std::uint32_t terminus_candidate(const ConnectState& st, std::uint32_t p) {
+  if (st.state[p] != State::conforming || st.degree(p) != 1) return kNone;
+  const std::uint32_t a = st.links[p][0] != kNone ? st.links[p][0] : st.links[p][1];
+  const int s = st.fit[p].side_of(a);
+  if (s < 0) return kNone;
+  // REF-BUG fix (§5.4 B): a partner without a second link is simply not a candidate.
+  const std::uint32_t b = other_partner(st, a, p);
+  if (b == kNone) return kNone;
+  const std::uint32_t c = other_partner(st, b, a);
+  if (c == kNone) return kNone;
+  if (st.state[b] != State::curve || st.state[c] != State::curve) return kNone;
+  if (st.fit[p].side_of(b) != s || st.fit[p].side_of(c) != s) return kNone;
+  return a;
+}
+
+bool terminus_by_inconsistency(ConnectState& st, std::uint32_t p, std::uint32_t partner,
+                               const PointFit& previous) {
+  // The refit may mirror the side labels (the centre can flip sides): identify the feature's side
+  // by the list holding the partner, not by the old index (§9.12).
+  const int s = st.fit[p].side_of(partner);
+  const int slot = st.slot_of(p, partner);
+  if (s < 0 || slot < 0 || !st.fit[p].side[1 - s].empty()) return false;
+  const auto& list = st.fit[p].side[s];
+  const auto walked = chain(st, p, slot, list);
+  const bool foreign = std::any_of(list.begin(), list.end(), [&](std::uint32_t x) {
+    return is_on_curve(st.state[x]) && !contains(walked, x);
+  });
+  if (!foreign) return false;
+  st.fit[p] = previous;
+  st.set_state(p, State::terminus);
+  st.affected.insert(p);
+  const int keep = st.fit[p].side_of(partner);
+  if (keep >= 0 && st.slot_of(p, partner) != keep) std::swap(st.links[p][0], st.links[p][1]);
+  return true;
+}
+
+void settle_exhausted(ConnectState& st, std::uint32_t p) {
+  const PointFit& f = st.fit[p];
+  if (st.state[p] == State::conforming && st.degree(p) == 1) {
+    // D1: an open end. Attach the single non-conforming point on the free side, if unique.
+    const std::uint32_t partner = st.links[p][0] != kNone ? st.links[p][0] : st.links[p][1];
+    int s = f.side_of(partner);
+    if (s < 0) s = st.slot_of(p, partner);
+    std::uint32_t x = kNone;
+    int count = 0;
+    for (std::uint32_t q : f.side[1 - s])
+      if (st.state[q] == State::nonconforming) x = q, ++count;
+    if (count == 1 && st.degree(x) == 0) {
+      st.link(p, st.free_slot(p), x, st.fit[x].side_of(p) == 0 ? 0 : 1);
+      st.set_state(x, State::terminus);
+      st.set_state(p, State::curve);
+      st.affected.insert(p);
+      st.affected.insert(x);
+    } else {
+      st.set_state(p, State::terminus);
+      st.affected.insert(p);
+    }
+    return;
+  }
+  if (st.state[p] == State::nonconforming && (f.side[0].empty() != f.side[1].empty())) {
+    // D2: all neighbours on one side; join the nearest unsettled open end there.
+    const int ne = f.side[0].empty() ? 1 : 0;
+    std::uint32_t y = kNone;
+    for (std::uint32_t q : f.side[ne])
+      if (st.state[q] != State::removed) {
+        y = q;
+        break;
+      }
+    if (y != kNone && st.state[y] == State::conforming && st.degree(y) == 1 &&
+        st.degree(p) == 0) {
+      st.link(p, ne, y, st.free_slot(y));
+      st.set_state(y, State::curve);
+      st.set_state(p, State::terminus);
+      st.affected.insert(p);
+      st.affected.insert(y);
+    }
+    // Otherwise p stays pending (REF); the loop stops once a whole pass changes nothing.
+    return;
+  }
+  // D3: an isolated outlier, or a conforming point that never found a partner.
+  if (st.degree(p) > 0) unlink_all(st, p);
+  st.set_state(p, State::removed);
+}
+
+bool segments_intersect(Point a, Point b, Point c, Point d) {
+  auto orient = [](Point p, Point q, Point r) {
+    const double v = cross(q - p, r - p);
+    const double scale = std::max({std::abs(q.x - p.x), std::abs(q.y - p.y), std::abs(r.x - p.x),
+                                   std::abs(r.y - p.y)});
+    if (std::abs(v) <= 1e-14 * scale * scale) return 0;
+    return v > 0 ? 1 : -1;
+  };
+  auto on_segment = [](Point p, Point q, Point r) {  // r collinear with p-q: is it within?
+    return std::min(p.x, q.x) <= r.x && r.x <= std::max(p.x, q.x) && std::min(p.y, q.y) <= r.y &&
+           r.y <= std::max(p.y, q.y);
+  };
+  const int o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
+  if (o1 * o2 < 0 && o3 * o4 < 0) return true;
+  if (o1 == 0 && on_segment(a, b, c)) return true;
+  if (o2 == 0 && on_segment(a, b, d)) return true;
+  if (o3 == 0 && on_segment(c, d, a)) return true;
+  if (o4 == 0 && on_segment(c, d, b)) return true;
+  return false;
+}
+
+bool try_sharp_corner(ConnectState& st, std::uint32_t p) {
+  const PointFit& f = st.fit[p];
+  const auto pts = st.points;
+  auto in_d = [&](std::uint32_t x) { return x != kNone && f.side_of(x) >= 0; };
+  std::vector<std::uint32_t> d;
+  d.insert(d.end(), f.side[0].begin(), f.side[0].end());
+  d.insert(d.end(), f.side[1].begin(), f.side[1].end());
+  if (d.empty()) return false;
+  double rho = 0.0;
+  for (std::uint32_t q : d) rho = std::max(rho, distance(pts[p], pts[q]));
+
+  // 1. Trace the curve runs through the neighbourhood, starting from CURVE points by index.
+  struct Run {
+    std::vector<std::uint32_t> points;  // inner end first, exit end last
+    std::uint32_t exit = kNone;         // the partner outside D of the last point
+  };
+  std::vector<Run> open_runs;
+  std::vector<std::uint32_t> traced;
+  std::vector<std::uint32_t> starts;
+  for (std::uint32_t q : d)
+    if (st.state[q] == State::curve) starts.push_back(q);
+  std::sort(starts.begin(), starts.end());
+  for (std::uint32_t m : starts) {
+    if (contains(traced, m)) continue;
+    std::vector<std::uint32_t> seq[2];
+    bool exits[2] = {false, false};
+    std::uint32_t exit_point[2] = {kNone, kNone};
+    for (int dir = 0; dir < 2; ++dir) {
+      std::uint32_t prev = m, cur = st.links[m][dir];
+      for (std::size_t guard = 0; guard <= d.size(); ++guard) {
+        if (cur == kNone || cur == m) break;
+        if (!in_d(cur)) {
+          exits[dir] = cur != p;
+          exit_point[dir] = cur;
+          break;
+        }
+        seq[dir].push_back(cur);
+        const std::uint32_t next = st.links[cur][0] == prev ? st.links[cur][1] : st.links[cur][0];
+        prev = cur;
+        cur = next;
+      }
+    }
+    Run run;
+    run.points.assign(seq[0].rbegin(), seq[0].rend());
+    run.points.push_back(m);
+    run.points.insert(run.points.end(), seq[1].begin(), seq[1].end());
+    traced.insert(traced.end(), run.points.begin(), run.points.end());
+    if (exits[0] && exits[1]) return false;  // 2. a through-run: nothing happens
+    if (exits[0] == exits[1]) continue;
+    if (exits[0]) std::reverse(run.points.begin(), run.points.end());
+    run.exit = exits[0] ? exit_point[0] : exit_point[1];
+    open_runs.push_back(std::move(run));
+  }
+  if (open_runs.size() != 2) return false;  // more would be a T-junction (unsupported)
+
+  // 3. Angle test: where each run leaves the neighbourhood disc, seen from p, <= 60 degrees.
+  Point x_r[2];
+  for (int r = 0; r < 2; ++r) {
+    const Point u = pts[open_runs[r].points.back()], v = pts[open_runs[r].exit];
+    const Point uv = v - u, pu = u - pts[p];
+    const double a = squared_norm(uv), b = 2.0 * dot(pu, uv), c = squared_norm(pu) - rho * rho;
+    if (a == 0.0) return false;
+    const double root = std::sqrt(std::max(0.0, b * b - 4.0 * a * c));
+    double t = (-b - root) / (2.0 * a);
+    if (t < -1e-4 || t > 1.0 + 1e-4) t = (-b + root) / (2.0 * a);
+    x_r[r] = u + t * uv;
+  }
+  const Point e1 = x_r[0] - pts[p], e2 = x_r[1] - pts[p];
+  const double phi = std::abs(std::atan2(cross(e1, e2), dot(e1, e2))) * 180.0 / std::numbers::pi;
+  if (phi > 60.0) return false;
+
+  // 4. Crossing test: the new edges p-f_R must not cross existing edges near p.
+  auto linkable = [&](std::uint32_t x) {
+    const State s = st.state[x];
+    return s == State::conforming || s == State::curve || s == State::terminus;
+  };
+  std::vector<std::uint32_t> ends = d;
+  ends.push_back(p);
+  for (const Run& run : open_runs) {
+    const std::uint32_t fr = run.points.front();
+    for (std::uint32_t a : ends) {
+      if (!linkable(a)) continue;
+      for (std::uint32_t b : st.links[a]) {
+        if (b == kNone || !linkable(b) || a == fr || b == fr) continue;
+        if (segments_intersect(pts[p], pts[fr], pts[a], pts[b])) return false;
+      }
+    }
+  }
+  // Each inner end must be left with exactly one link once p's old links are gone, so that
+  // linking it to p makes it a proper CURVE point (G1).
+  for (const Run& run : open_runs) {
+    const std::uint32_t fr = run.points.front();
+    if (st.degree(fr) - (st.slot_of(fr, p) >= 0 ? 1 : 0) != 1) return false;
+  }
+
+  // 5. Commit. Unlinking p's old links can dissolve a neighbouring corner and with it an inner
+  // end's other link; then the corner is off (p stays NONCONFORMING, as after a failed test).
+  if (st.degree(p) > 0) {
+    unlink_all(st, p);
+    for (const Run& run : open_runs)
+      if (st.degree(run.points.front()) != 1) return false;
+  }
+  st.set_state(p, State::corner);
+  st.affected.insert(p);
+  for (const Run& run : open_runs) {
+    const std::uint32_t fr = run.points.front();
+    st.link(p, st.free_slot(p), fr, st.free_slot(fr));
+    st.set_state(fr, State::curve);
+    st.affected.insert(fr);
+  }
+  return true;
+}
+
+}  // namespace fitconnect::detail

@@ -1,0 +1,32 @@
+// Termini (open curves, paper §4.2), the exhaustion rules, and sharp corners (paper §4.3).
+// ALGORITHM.md §5.4 B, D, E, H and §6.1-6.2.
+#pragma once
+
+#include <cstdint>
+
+#include "core/connect.h"
+
+namespace fitconnect::detail {
+
+/// Rule B: p is CONFORMING with one link, and the curve continues from its partner through two
+/// more CURVE points inside p's fit on that side (M_COUNT = 2). Returns the partner, or kNone.
+std::uint32_t terminus_candidate(const ConnectState& st, std::uint32_t p);
+
+/// Rule E: after growing, the side holding `partner` contains a curve point foreign to p's chain
+/// while the other side is empty: the larger neighbourhood is inconsistent with the feature, so p
+/// keeps `previous` (its last fit) and becomes a TERMINUS. Returns true if it did.
+bool terminus_by_inconsistency(ConnectState& st, std::uint32_t p, std::uint32_t partner,
+                               const PointFit& previous);
+
+/// Rules D1-D3 for a p whose K(p) already holds every other sample.
+void settle_exhausted(ConnectState& st, std::uint32_t p);
+
+/// §6.2: a NONCONFORMING p between exactly two open curve runs meeting at <= 60 degrees, with
+/// no crossing, becomes a CORNER linked to both runs. Returns true if it did.
+bool try_sharp_corner(ConnectState& st, std::uint32_t p);
+
+/// Closed-segment intersection (touching counts; parallel segments only if collinear and
+/// overlapping — the fix of REF's test, ALGORITHM.md §6.2 step 4).
+bool segments_intersect(Point a, Point b, Point c, Point d);
+
+}  // namespace fitconnect::detail

@@ -1,0 +1,81 @@
+#include "core/schedule.h"
+
+#include <bit>
+#include <limits>
+
+namespace fitconnect::detail {
+
+namespace {
+constexpr std::uint32_t kNoIndex = std::numeric_limits<std::uint32_t>::max();
+}
+
+IndexSet::IndexSet(std::size_t n) : n_(n), words_((n + 63) / 64, 0), summary_((n + 4095) / 4096, 0) {}
+
+void IndexSet::insert(std::uint32_t i) {
+  std::uint64_t& w = words_[i >> 6];
+  const std::uint64_t bit = std::uint64_t{1} << (i & 63);
+  if (w & bit) return;
+  w |= bit;
+  summary_[i >> 12] |= std::uint64_t{1} << ((i >> 6) & 63);
+  ++count_;
+}
+
+void IndexSet::erase(std::uint32_t i) {
+  std::uint64_t& w = words_[i >> 6];
+  const std::uint64_t bit = std::uint64_t{1} << (i & 63);
+  if (!(w & bit)) return;
+  w &= ~bit;
+  if (w == 0) summary_[i >> 12] &= ~(std::uint64_t{1} << ((i >> 6) & 63));
+  --count_;
+}
+
+std::uint32_t IndexSet::lower_bound(std::uint32_t i) const {
+  if (i >= n_) return kNoIndex;
+  std::size_t word = i >> 6;
+  std::uint64_t bits = words_[word] & (~std::uint64_t{0} << (i & 63));
+  if (bits) return static_cast<std::uint32_t>(word * 64 + std::countr_zero(bits));
+  // Find the next non-empty word through the summary.
+  std::size_t next_word = word + 1;
+  std::size_t s = next_word >> 6;
+  if (s >= summary_.size()) return kNoIndex;
+  std::uint64_t sbits = (next_word & 63) ? summary_[s] & (~std::uint64_t{0} << (next_word & 63))
+                                         : summary_[s];
+  while (!sbits) {
+    if (++s >= summary_.size()) return kNoIndex;
+    sbits = summary_[s];
+  }
+  word = s * 64 + std::countr_zero(sbits);
+  return static_cast<std::uint32_t>(word * 64 + std::countr_zero(words_[word]));
+}
+
+ReferenceSchedule::ReferenceSchedule(std::size_t n, std::uint64_t max_passes)
+    : pending_(n), max_passes_(max_passes) {
+  for (std::uint32_t i = 0; i < n; ++i) pending_.insert(i);
+}
+
+std::uint32_t ReferenceSchedule::next() {
+  std::uint32_t p = in_pass_ && successor_ != kNoIndex ? pending_.lower_bound(successor_) : kNoIndex;
+  if (p == kNoIndex) {
+    // The pass is over: start the next one from the smallest pending index.
+    in_pass_ = false;
+    if (pending_.empty()) return kNoIndex;
+    if (passes_ >= max_passes_) {
+      cap_hit_ = true;
+      return kNoIndex;
+    }
+    ++passes_;
+    in_pass_ = true;
+    p = pending_.lower_bound(0);
+  }
+  successor_ = pending_.lower_bound(p + 1);
+  return p;
+}
+
+std::unique_ptr<VisitSchedule> make_schedule(Schedule kind, std::size_t n, std::uint64_t max_passes) {
+  switch (kind) {
+    case Schedule::reference: break;
+  }
+  return std::make_unique<ReferenceSchedule>(n, max_passes);
+}
+
+}  // namespace fitconnect::detail

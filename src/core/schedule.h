@@ -1,0 +1,79 @@
+// Which pending point FitConnect visits next (ALGORITHM.md §5.3). The visit loop talks to the
+// schedule only through VisitSchedule, so the order can be changed (for speed) in one place, and
+// tests can compare the results of two schedules.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "fitconnect/types.h"
+
+namespace fitconnect::detail {
+
+/// A set of indices in [0, n) with ordered successor queries: a bitset with a summary level, so
+/// lower_bound() skips empty stretches 4096 indices at a time.
+class IndexSet {
+ public:
+  explicit IndexSet(std::size_t n = 0);
+  void insert(std::uint32_t i);
+  void erase(std::uint32_t i);
+  [[nodiscard]] bool contains(std::uint32_t i) const {
+    return (words_[i >> 6] >> (i & 63)) & 1u;
+  }
+  [[nodiscard]] bool empty() const { return count_ == 0; }
+  [[nodiscard]] std::size_t size() const { return count_; }
+  /// The smallest element >= i, or kNone (UINT32_MAX).
+  [[nodiscard]] std::uint32_t lower_bound(std::uint32_t i) const;
+
+ private:
+  std::size_t n_ = 0, count_ = 0;
+  std::vector<std::uint64_t> words_;    // bit i: i is in the set
+  std::vector<std::uint64_t> summary_;  // bit w: words_[w] != 0
+};
+
+/// The pending set U and the order in which its points are visited.
+class VisitSchedule {
+ public:
+  virtual ~VisitSchedule() = default;
+  /// p (re-)entered U (state UNVISITED, CONFORMING or NONCONFORMING).
+  virtual void insert(std::uint32_t p) = 0;
+  /// p left U (it was settled: CURVE, TERMINUS, CORNER or REMOVED).
+  virtual void erase(std::uint32_t p) = 0;
+  [[nodiscard]] virtual bool contains(std::uint32_t p) const = 0;
+  [[nodiscard]] virtual std::size_t pending() const = 0;
+  /// The next point to visit, called right before each visit; kNone when U is empty or the pass
+  /// cap is reached.
+  virtual std::uint32_t next() = 0;
+  /// Passes started so far (Table 1's "# Iter").
+  [[nodiscard]] virtual std::uint64_t passes() const = 0;
+  /// True once next() refused to start a pass because of the cap.
+  [[nodiscard]] virtual bool cap_hit() const = 0;
+};
+
+/// REF's order (§5.3): passes over U in ascending index order. The successor of the visited point
+/// is fixed before the visit; points re-entering U below it wait for the next pass.
+class ReferenceSchedule final : public VisitSchedule {
+ public:
+  ReferenceSchedule(std::size_t n, std::uint64_t max_passes);
+  void insert(std::uint32_t p) override { pending_.insert(p); }
+  void erase(std::uint32_t p) override { pending_.erase(p); }
+  [[nodiscard]] bool contains(std::uint32_t p) const override { return pending_.contains(p); }
+  [[nodiscard]] std::size_t pending() const override { return pending_.size(); }
+  std::uint32_t next() override;
+  [[nodiscard]] std::uint64_t passes() const override { return passes_; }
+  [[nodiscard]] bool cap_hit() const override { return cap_hit_; }
+
+ private:
+  IndexSet pending_;
+  std::uint64_t max_passes_;
+  std::uint64_t passes_ = 0;
+  bool in_pass_ = false;
+  bool cap_hit_ = false;
+  std::uint32_t successor_ = 0;  // fixed before the current visit
+};
+
+/// A schedule for Options::schedule over n points, all initially pending.
+std::unique_ptr<VisitSchedule> make_schedule(Schedule kind, std::size_t n, std::uint64_t max_passes);
+
+}  // namespace fitconnect::detail

@@ -1,0 +1,63 @@
+#include "core/work_set.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+
+#include "fitconnect/errors.h"
+
+namespace fitconnect::detail {
+
+void validate_input(std::span<const Point> input, std::uint64_t max_points) {
+  if (input.size() > max_points)
+    throw InvalidInput("input has " + std::to_string(input.size()) +
+                       " points, more than the limit of " + std::to_string(max_points) +
+                       " (Options::max_points, CLI --max-points)");
+  if (input.size() >= Sample::none)
+    throw InvalidInput("input has too many points for 32-bit indices");
+  for (std::size_t i = 0; i < input.size(); ++i)
+    if (!std::isfinite(input[i].x) || !std::isfinite(input[i].y))
+      throw InvalidInput("point " + std::to_string(i) + " has a NaN or infinite coordinate");
+}
+
+WorkSet make_work_set(std::span<const Point> input) {
+  WorkSet w;
+  const auto n = static_cast<std::uint32_t>(input.size());
+  w.unique_of.assign(n, 0);
+  if (n == 0) return w;
+  double x0 = input[0].x, x1 = x0, y0 = input[0].y, y1 = y0;
+  for (const Point& p : input) {
+    x0 = std::min(x0, p.x), x1 = std::max(x1, p.x);
+    y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+  }
+  w.center = {0.5 * x0 + 0.5 * x1, 0.5 * y0 + 0.5 * y1};
+  // hypot of halves avoids overflow for coordinates near the double range.
+  const double diag = 2.0 * std::hypot(0.5 * x1 - 0.5 * x0, 0.5 * y1 - 0.5 * y0);
+  w.scale = diag > 0 && std::isfinite(diag) ? diag : 1.0;
+  // Exact duplicates: sort indices by coordinates; each run maps to its smallest index.
+  std::vector<std::uint32_t> order(n);
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    if (input[a].x != input[b].x) return input[a].x < input[b].x;
+    if (input[a].y != input[b].y) return input[a].y < input[b].y;
+    return a < b;
+  });
+  std::vector<std::uint32_t> representative(n);
+  for (std::uint32_t j = 0; j < n; ++j) {
+    const std::uint32_t i = order[j];
+    representative[i] =
+        (j > 0 && input[order[j - 1]] == input[i]) ? representative[order[j - 1]] : i;
+  }
+  // Distinct samples keep input order, so the index-order-dependent rules see the caller's order.
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if (representative[i] != i) continue;
+    w.unique_of[i] = static_cast<std::uint32_t>(w.points.size());
+    w.original.push_back(i);
+    w.points.push_back({(input[i].x - w.center.x) / w.scale, (input[i].y - w.center.y) / w.scale});
+  }
+  for (std::uint32_t i = 0; i < n; ++i) w.unique_of[i] = w.unique_of[representative[i]];
+  return w;
+}
+
+}  // namespace fitconnect::detail
