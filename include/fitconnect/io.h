@@ -54,5 +54,7 @@ std::string to_json(const Result& result, const WriteOptions& options = {});
 /// \brief Reads a result JSON written by write_result (curves, removed samples, stats, and the
 /// samples array when present). \throw IoError / InvalidInput naming the file and reason.
 Result read_result_json(const std::filesystem::path& path);
+/// \brief Reads a result JSON from a stream; `name` is used in error messages.
+Result read_result_json(std::istream& in, const std::string& name);
 
 }  // namespace fitconnect

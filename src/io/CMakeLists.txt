@@ -1,2 +1,6 @@
-# io module sources are added here
-target_sources(fitconnect PRIVATE)
+# Point-file readers and result writers (depends on core's public types only).
+target_sources(fitconnect PRIVATE
+  read_points.cpp
+  result_json.cpp
+  write_result.cpp
+)

@@ -1,0 +1,134 @@
+// `fitconnect reconstruct`: read a point file, reconstruct the curves, write them or summarise them.
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+
+#include "commands.h"
+#include "fitconnect/fitconnect.h"
+#include "fitconnect/io.h"
+
+namespace fitconnect::cli {
+namespace {
+
+struct ReconstructArgs {
+  std::string input;
+  std::string output;
+  std::string format;
+  std::string method = "fitconnect";
+  bool no_denoise = false;
+  bool details = false;
+  bool quiet = false;
+  std::uint64_t max_points = Options{}.max_points;
+  unsigned threads = 0;
+};
+
+/// Curves listed one by one in the summary; beyond this only a count, so a noisy scan with
+/// thousands of fragments does not flood the terminal.
+constexpr std::size_t kListedCurves = 20;
+
+std::string plural(std::size_t n, const char* word) {
+  return std::to_string(n) + " " + word + (n == 1 ? "" : "s");
+}
+
+void print_summary(std::ostream& out, const Result& r, std::size_t n_points) {
+  std::size_t closed = 0;
+  for (const Curve& c : r.curves) closed += c.closed;
+  char seconds[32];
+  std::snprintf(seconds, sizeof seconds, "%.3f", r.stats.seconds);
+  out << plural(n_points, "point") << " -> " << plural(r.curves.size(), "curve")
+      << " (" << closed << " closed, " << r.curves.size() - closed << " open) by " << r.stats.method
+      << " in " << seconds << " s\n";
+  for (std::size_t c = 0; c < r.curves.size() && c < kListedCurves; ++c)
+    out << "  curve " << c << ": " << (r.curves[c].closed ? "closed" : "open") << ", "
+        << r.curves[c].indices.size() << " vertices\n";
+  if (r.curves.size() > kListedCurves)
+    out << "  ... and " << r.curves.size() - kListedCurves << " more curves\n";
+  out << "  removed: " << plural(r.removed().size(), "point");
+  if (r.stats.duplicates > 0) out << " (" << r.stats.duplicates << " exact duplicates merged)";
+  out << '\n';
+  if (r.stats.pass_cap_hit) out << "  note: the visit loop stopped at its pass limit\n";
+}
+
+int run(const ReconstructArgs& a) {
+  Options options;
+  options.method = parse_method(a.method);
+  options.denoise = !a.no_denoise;
+  options.max_points = a.max_points;
+  options.threads = a.threads;
+  // Decide the output format before the (possibly long) run, so a typo fails at once.
+  std::optional<Format> format;
+  if (!a.output.empty())
+    format = !a.format.empty() ? parse_format(a.format)
+             : a.output == "-" ? Format::json
+                               : format_from_path(a.output);
+
+  const std::vector<Point> points = read_points(a.input);
+  if (points.size() > options.max_points)
+    throw InvalidInput(a.input + ": " + std::to_string(points.size()) +
+                       " points, more than --max-points " + std::to_string(options.max_points));
+  const Result result = reconstruct(points, options);
+
+  if (format) {
+    write_result(a.output, result, points, *format, WriteOptions{.details = a.details});
+    // With -o - stdout carries the data, so the summary goes to stderr.
+    if (!a.quiet) {
+      std::ostream& log = a.output == "-" ? std::cerr : std::cout;
+      print_summary(log, result, points.size());
+      if (a.output != "-") log << "wrote " << a.output << '\n';
+    }
+  } else if (!a.quiet) {
+    print_summary(std::cout, result, points.size());
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Action add_reconstruct_command(CLI::App& app) {
+  auto args = std::make_shared<ReconstructArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "reconstruct", "Reconstruct the curves through a set of unordered 2D points.");
+  sub->footer(
+      "Examples:\n"
+      "  fitconnect reconstruct points.xy                   # print a summary of the curves\n"
+      "  fitconnect reconstruct points.xy -o curves.json    # write them (format from the name)\n"
+      "  fitconnect reconstruct scan.ply -o - --format obj  # OBJ to standard output\n"
+      "  cat points.csv | fitconnect reconstruct - --method hnn-crust -o curves.svg\n"
+      "Exit codes: 0 success, 2 bad usage or bad input (message on stderr), 1 internal error.");
+  sub->add_option("INPUT", args->input,
+                  "Point file: text (x y per line, separated by spaces, tabs or a comma; '#' "
+                  "comments, blank lines and one header line skipped) or PLY (ascii or "
+                  "binary_little_endian). '-' reads standard input.")
+      ->required();
+  auto* output = sub->add_option(
+      "-o,--output", args->output,
+      "Write the curves to this file, or '-' for standard output. The format follows the "
+      "extension (.json .obj .xy .txt .svg .geojson) unless --format is given; '-' defaults to "
+      "json. The file is written completely or not at all. Example: -o curves.svg");
+  sub->add_option("--format", args->format,
+                  "Output format: json, obj, xy, svg or geojson (overrides the extension). "
+                  "Example: -o - --format geojson")
+      ->needs(output);
+  sub->add_option("--method", args->method,
+                  "Algorithm: fitconnect (noisy input, open curves, outliers; the default) or "
+                  "hnn-crust (noise-free dense samples only). Example: --method hnn-crust")
+      ->check(CLI::IsMember({"fitconnect", "hnn-crust", "hnn_crust"}));
+  sub->add_flag("--no-denoise", args->no_denoise,
+                "Keep the input positions as curve vertices instead of moving them onto the "
+                "blended fits.");
+  sub->add_flag("--details", args->details,
+                "JSON output: add a 'samples' array with every input point's class, curve, "
+                "position, fitted circle and noise.");
+  sub->add_flag("-q,--quiet", args->quiet, "Print nothing but errors.");
+  sub->add_option("--max-points", args->max_points,
+                  "Refuse inputs with more points than this (default 50000000). Example: "
+                  "--max-points 1000000")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--threads", args->threads,
+                  "Worker threads for the parallel stages; 0 = all cores (default). The result "
+                  "does not depend on it.");
+  return [args] { return run(*args); };
+}
+
+}  // namespace fitconnect::cli
