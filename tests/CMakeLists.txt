@@ -16,3 +16,6 @@ function(fitconnect_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+fitconnect_add_test(io_test io_test.cpp)
+target_link_libraries(io_test PRIVATE nlohmann_json::nlohmann_json)
+fitconnect_add_test(reconstruct_hnn_test reconstruct_hnn_test.cpp)

@@ -109,7 +109,7 @@ std::vector<Point> read_text(std::string_view data, const std::string& name) {
   }
   if (points.empty())
     throw InvalidInput(name + ": no points" +
-                       (trim(data).empty() ? std::string(" (the file is empty)")
+                       (data.find_first_not_of(" \t\r\n\v\f") == std::string_view::npos ? std::string(" (the file is empty)")
                                            : std::string(" (only comments, blank lines or a header)")));
   return points;
 }
@@ -197,7 +197,8 @@ class PlyReader {
   std::string_view data_;
   const std::string& name_;
   std::size_t pos_ = 0;
-  std::size_t line_ = 0;
+  std::size_t line_ = 0;        // lines completed so far
+  std::size_t token_line_ = 0;  // ascii: the line of the last token read
   bool binary_ = false;
   std::vector<PlyElement> elements_;
 
@@ -311,6 +312,7 @@ class PlyReader {
     }
     if (pos_ >= data_.size()) return false;
     const std::size_t start = pos_;
+    token_line_ = line_ + 1;
     while (pos_ < data_.size() && !is_space(data_[pos_]) && data_[pos_] != '\n') ++pos_;
     token = data_.substr(start, pos_ - start);
     return true;
@@ -320,7 +322,7 @@ class PlyReader {
     std::string_view token;
     if (!next_token(token)) truncated(e, i);
     double v = 0;
-    if (parse_double(token, v) != NumberStatus::ok) fail(name_, line_ + 1, "not a number", token);
+    if (parse_double(token, v) != NumberStatus::ok) fail(name_, token_line_, "not a number", token);
     return v;
   }
 
@@ -360,9 +362,10 @@ class PlyReader {
     points.reserve(static_cast<std::size_t>(e.count));
     for (std::uint64_t i = 0; i < e.count; ++i) {
       Point q;
-      const std::size_t line = line_ + 1;
+      std::size_t line = 0;
       for (const PlyProperty& p : e.properties) {
         const double v = read_property(e, i, p);
+        if (line == 0) line = token_line_;
         if (p.name == "x") q.x = v;
         else if (p.name == "y") q.y = v;
       }
