@@ -19,3 +19,131 @@ endfunction()
 fitconnect_add_test(io_test io_test.cpp)
 target_link_libraries(io_test PRIVATE nlohmann_json::nlohmann_json)
 fitconnect_add_test(reconstruct_hnn_test reconstruct_hnn_test.cpp)
+
+# ---- CLI smoke tests on the real binary -------------------------------------------------------
+# Inputs are generated into the build folder by cli_fixture (fixture cli_inputs); each test runs one
+# command line through cli/run_cli.cmake, which checks the exit code, stdout/stderr patterns and an
+# optional follow-up check (cli_fixture check-*) that parses the written file back.
+if(TARGET fitconnect_cli)
+  add_executable(cli_fixture cli/cli_fixture.cpp)
+  target_link_libraries(cli_fixture PRIVATE fitconnect nlohmann_json::nlohmann_json fitconnect_warnings)
+  target_include_directories(cli_fixture PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  set(CLI_DIR ${CMAKE_CURRENT_BINARY_DIR}/cli_data)
+  add_test(NAME cli_inputs COMMAND cli_fixture make ${CLI_DIR})
+  set_tests_properties(cli_inputs PROPERTIES FIXTURES_SETUP cli_inputs)
+
+  # fitconnect_cli_test(NAME ARGS a|b|c [CODE n] [STDOUT re] [STDERR re] [STDIN file]
+  #                     [STDOUT_FILE file] [CHECK prog|args] [QUIET] [SETUP fixture] [REQUIRES fixture])
+  function(fitconnect_cli_test name)
+    cmake_parse_arguments(T "QUIET" "ARGS;CODE;STDOUT;STDERR;STDIN;STDOUT_FILE;CHECK;SETUP;REQUIRES" "" ${ARGN})
+    set(defs "-DEXE=$<TARGET_FILE:fitconnect_cli>" "-DARGS=${T_ARGS}")
+    if(DEFINED T_CODE)
+      list(APPEND defs "-DEXPECT_CODE=${T_CODE}")
+    endif()
+    if(DEFINED T_STDOUT)
+      list(APPEND defs "-DSTDOUT_REGEX=${T_STDOUT}")
+    endif()
+    if(DEFINED T_STDERR)
+      list(APPEND defs "-DSTDERR_REGEX=${T_STDERR}")
+    endif()
+    if(DEFINED T_STDIN)
+      list(APPEND defs "-DSTDIN_FILE=${T_STDIN}")
+    endif()
+    if(DEFINED T_STDOUT_FILE)
+      list(APPEND defs "-DSTDOUT_FILE=${T_STDOUT_FILE}")
+    endif()
+    if(DEFINED T_CHECK)
+      list(APPEND defs "-DCHECK=$<TARGET_FILE:cli_fixture>|${T_CHECK}")
+    endif()
+    if(T_QUIET)
+      list(APPEND defs "-DSTDERR_EMPTY=1")
+    endif()
+    add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} ${defs} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_cli.cmake)
+    set(fixtures cli_inputs ${T_REQUIRES})
+    set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED "${fixtures}")
+    if(DEFINED T_SETUP)
+      set_tests_properties(${name} PROPERTIES FIXTURES_SETUP ${T_SETUP})
+    endif()
+  endfunction()
+
+  set(D ${CLI_DIR})
+  set(HNN --method|hnn-crust)
+  # Program-level options and usage errors.
+  fitconnect_cli_test(cli_version ARGS --version STDOUT "^fitconnect [0-9]+\\.[0-9]+\\.[0-9]+\n$")
+  fitconnect_cli_test(cli_help ARGS --help STDOUT "Example: fitconnect reconstruct.*Usage: fitconnect.*reconstruct.*COMMAND --help")
+  fitconnect_cli_test(cli_reconstruct_help ARGS reconstruct|--help
+    STDOUT "INPUT.*-o,--output.*--format.*--method.*--no-denoise.*--details.*--quiet.*--max-points.*Examples:.*fitconnect reconstruct points.xy -o curves.json")
+  fitconnect_cli_test(cli_no_command CODE 2 STDERR "subcommand is required")
+  fitconnect_cli_test(cli_unknown_option ARGS reconstruct|${D}/circle.xy|--bogus CODE 2)
+  fitconnect_cli_test(cli_unknown_method ARGS reconstruct|${D}/circle.xy|--method|magic CODE 2 STDERR "magic")
+  fitconnect_cli_test(cli_format_needs_output ARGS reconstruct|${D}/circle.xy|--format|obj CODE 2 STDERR "--output")
+  fitconnect_cli_test(cli_unknown_output_extension ARGS reconstruct|${D}/circle.xy|${HNN}|-o|${D}/out.png
+    CODE 2 STDERR "cannot tell the output format from '.*out.png'")
+  fitconnect_cli_test(cli_max_points ARGS reconstruct|${D}/circle.xy|${HNN}|--max-points|10
+    CODE 2 STDERR "1000 points, more than --max-points 10")
+
+  # HNN-Crust end to end (issue 2 "Done when"): right number of closed curves, each visiting
+  # every sample once, in order.
+  fitconnect_cli_test(cli_summary_circle ARGS reconstruct|${D}/circle.xy|${HNN}
+    STDOUT "1000 points -> 1 curve \\(1 closed, 0 open\\) by hnn-crust in .*curve 0: closed, 1000 vertices.*removed: 0 points")
+  foreach(shape circle ellipse two_curves)
+    fitconnect_cli_test(cli_hnn_${shape} ARGS reconstruct|${D}/${shape}.xy|${HNN}|-o|${D}/${shape}.json
+      STDOUT "wrote .*${shape}.json" CHECK "check-order|${shape}|${D}/${shape}.json")
+  endforeach()
+
+  # Input variants.
+  fitconnect_cli_test(cli_stdin ARGS reconstruct|-|${HNN} STDIN ${D}/small_circle.xy
+    STDOUT "64 points -> 1 curve \\(1 closed")
+  fitconnect_cli_test(cli_csv_with_header ARGS reconstruct|${D}/small_circle.csv|${HNN}
+    STDOUT "64 points -> 1 curve \\(1 closed")
+  fitconnect_cli_test(cli_binary_ply ARGS reconstruct|${D}/small_circle.ply|${HNN}
+    STDOUT "64 points -> 1 curve \\(1 closed")
+
+  # Bad input: message on stderr, exit code 2.
+  fitconnect_cli_test(cli_missing_file ARGS reconstruct|${D}/no_such.xy CODE 2
+    STDERR "^fitconnect: error: .*no_such.xy: no such file\n$")
+  fitconnect_cli_test(cli_empty_file ARGS reconstruct|${D}/empty.xy CODE 2
+    STDERR "empty.xy: no points \\(the file is empty\\)")
+  fitconnect_cli_test(cli_not_a_number ARGS reconstruct|${D}/bad_line.xy CODE 2
+    STDERR "bad_line.xy:4: not a number: 'oops'")
+  fitconnect_cli_test(cli_nan ARGS reconstruct|${D}/nan.xy CODE 2
+    STDERR "nan.xy:3: coordinate is NaN or infinite: 'nan'")
+  fitconnect_cli_test(cli_infinity ARGS reconstruct|${D}/inf.xy CODE 2
+    STDERR "inf.xy:2: coordinate is NaN or infinite: 'inf'")
+  fitconnect_cli_test(cli_ply_lying_count ARGS reconstruct|${D}/lying.ply CODE 2
+    STDERR "lying.ply:3: PLY header declares 4000000000 'vertex' elements, but only 8 bytes follow")
+  fitconnect_cli_test(cli_ply_truncated ARGS reconstruct|${D}/truncated.ply CODE 2
+    STDERR "truncated.ply:[0-9]+: PLY header declares 64 .*truncated file or wrong count")
+  fitconnect_cli_test(cli_output_in_missing_folder
+    ARGS reconstruct|${D}/small_circle.xy|${HNN}|-o|${D}/no_such_folder/out.json CODE 2
+    STDERR "folder '.*no_such_folder' does not exist" CHECK "absent|${D}/no_such_folder")
+  # Fewer than 3 points and degenerate sets: not errors (documented in docs/cli.md).
+  fitconnect_cli_test(cli_one_point ARGS reconstruct|${D}/one.xy|${HNN}
+    STDOUT "1 point -> 0 curves.*removed: 1 point\n")
+  fitconnect_cli_test(cli_two_points ARGS reconstruct|${D}/two.xy|${HNN}
+    STDOUT "2 points -> 1 curve \\(0 closed, 1 open\\).*curve 0: open, 2 vertices")
+  fitconnect_cli_test(cli_identical_points ARGS reconstruct|${D}/same.xy|${HNN}
+    STDOUT "5 points -> 0 curves.*removed: 5 points \\(4 exact duplicates merged\\)")
+  fitconnect_cli_test(cli_duplicates ARGS reconstruct|${D}/duplicates.xy|${HNN}
+    STDOUT "110 points -> 1 curve \\(1 closed.*curve 0: closed, 100 vertices.*removed: 10 points \\(10 exact duplicates merged\\)")
+
+  # Output formats, each parsed back by cli_fixture.
+  fitconnect_cli_test(cli_write_json ARGS reconstruct|${D}/small_circle.xy|${HNN}|-o|${D}/rt.json
+    CHECK "check-json|${D}/rt.json|${D}/small_circle.xy" SETUP cli_rt_json)
+  fitconnect_cli_test(cli_roundtrip_obj ARGS reconstruct|${D}/small_circle.xy|${HNN}|-o|${D}/rt.obj
+    CHECK "check-obj|${D}/rt.obj|${D}/rt.json" REQUIRES cli_rt_json)
+  fitconnect_cli_test(cli_roundtrip_svg ARGS reconstruct|${D}/small_circle.xy|${HNN}|-o|${D}/rt.svg
+    CHECK "check-svg|${D}/rt.svg|${D}/rt.json" REQUIRES cli_rt_json)
+  fitconnect_cli_test(cli_roundtrip_geojson ARGS reconstruct|${D}/small_circle.xy|${HNN}|-o|${D}/rt.geojson
+    CHECK "check-geojson|${D}/rt.geojson|${D}/rt.json" REQUIRES cli_rt_json)
+  fitconnect_cli_test(cli_stdout_json ARGS reconstruct|${D}/small_circle.xy|${HNN}|-o|-
+    STDOUT "^\\{\"format\":\"fitconnect\",\"version\":1," STDERR "64 points -> 1 curve"
+    STDOUT_FILE ${D}/stdout.json CHECK "check-json|${D}/stdout.json|${D}/small_circle.xy")
+  fitconnect_cli_test(cli_stdout_obj ARGS reconstruct|${D}/small_circle.xy|${HNN}|-o|-|--format|obj
+    STDOUT "^# fitconnect[^\n]*\no curve0 # closed\nv " STDOUT_FILE ${D}/stdout.obj
+    CHECK "check-obj|${D}/stdout.obj|${D}/rt.json" REQUIRES cli_rt_json)
+  fitconnect_cli_test(cli_details ARGS reconstruct|${D}/small_circle.xy|${HNN}|--details|-o|-
+    STDOUT "\"samples\":\\[\\{\"class\":\"curve\",\"curve\":0,")
+  fitconnect_cli_test(cli_quiet ARGS reconstruct|${D}/small_circle.xy|${HNN}|--quiet|-o|${D}/quiet.json
+    STDOUT "^$" QUIET CHECK "check-json|${D}/quiet.json|${D}/small_circle.xy")
+endif()

@@ -1,0 +1,40 @@
+# Runs one fitconnect command line and checks its exit code, output and, optionally, a follow-up
+# check program. Used by the CLI smoke tests in tests/CMakeLists.txt:
+#   cmake -DEXE=fitconnect -DARGS="reconstruct|in.xy" [-DEXPECT_CODE=2] [-DSTDOUT_REGEX=...]
+#         [-DSTDERR_REGEX=...] [-DSTDERR_EMPTY=1] [-DSTDIN_FILE=...] [-DSTDOUT_FILE=...]
+#         [-DCHECK="prog|arg|..."] -P run_cli.cmake
+# Arguments are separated by "|" so that paths and regexes pass through ctest unchanged.
+if(NOT DEFINED EXPECT_CODE)
+  set(EXPECT_CODE 0)
+endif()
+string(REPLACE "|" ";" arg_list "${ARGS}")
+set(extra)
+if(DEFINED STDIN_FILE)
+  list(APPEND extra INPUT_FILE "${STDIN_FILE}")
+endif()
+execute_process(COMMAND "${EXE}" ${arg_list} ${extra}
+                RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err)
+set(report "command: ${EXE} ${arg_list}\nexit code: ${code}\nstdout:\n${out}\nstderr:\n${err}")
+if(NOT "${code}" STREQUAL "${EXPECT_CODE}")
+  message(FATAL_ERROR "expected exit code ${EXPECT_CODE}\n${report}")
+endif()
+if(DEFINED STDOUT_REGEX AND NOT out MATCHES "${STDOUT_REGEX}")
+  message(FATAL_ERROR "stdout does not match '${STDOUT_REGEX}'\n${report}")
+endif()
+if(DEFINED STDERR_REGEX AND NOT err MATCHES "${STDERR_REGEX}")
+  message(FATAL_ERROR "stderr does not match '${STDERR_REGEX}'\n${report}")
+endif()
+if(STDERR_EMPTY AND NOT err STREQUAL "")
+  message(FATAL_ERROR "expected no stderr\n${report}")
+endif()
+if(DEFINED STDOUT_FILE)
+  file(WRITE "${STDOUT_FILE}" "${out}")
+endif()
+if(DEFINED CHECK)
+  string(REPLACE "|" ";" check_list "${CHECK}")
+  execute_process(COMMAND ${check_list} RESULT_VARIABLE ccode OUTPUT_VARIABLE cout ERROR_VARIABLE cerr)
+  if(NOT ccode EQUAL 0)
+    message(FATAL_ERROR "check failed: ${check_list}\n${cout}${cerr}\n${report}")
+  endif()
+endif()
+message(STATUS "ok: ${EXE} ${arg_list}")
