@@ -147,3 +147,12 @@ if(TARGET fitconnect_cli)
   fitconnect_cli_test(cli_quiet ARGS reconstruct|${D}/small_circle.xy|${HNN}|--quiet|-o|${D}/quiet.json
     STDOUT "^$" QUIET CHECK "check-json|${D}/quiet.json|${D}/small_circle.xy")
 endif()
+
+# ---- install(EXPORT): a consumer project finds and links the installed package ----------------
+add_test(NAME find_package_consumer
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/find_package_consumer
+          "-DGENERATOR=${CMAKE_GENERATOR}" -DCXX=${CMAKE_CXX_COMPILER} -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/find_package/run.cmake)
+set_tests_properties(find_package_consumer PROPERTIES PASS_REGULAR_EXPRESSION "consumer ok: fitconnect"
+                     TIMEOUT 300)
