@@ -102,6 +102,7 @@ if(TARGET fitconnect_cli)
   # Bad input: message on stderr, exit code 2.
   fitconnect_cli_test(cli_missing_file ARGS reconstruct|${D}/no_such.xy CODE 2
     STDERR "^fitconnect: error: .*no_such.xy: no such file\n$")
+  fitconnect_cli_test(cli_input_is_folder ARGS reconstruct|${D} CODE 2 STDERR "cli_data: is a folder")
   fitconnect_cli_test(cli_empty_file ARGS reconstruct|${D}/empty.xy CODE 2
     STDERR "empty.xy: no points \\(the file is empty\\)")
   fitconnect_cli_test(cli_not_a_number ARGS reconstruct|${D}/bad_line.xy CODE 2

@@ -25,7 +25,8 @@ struct LabelledShapes {
 
 /// Concatenates the closed curves (each given in curve order) and shuffles them with a seeded
 /// permutation, so the index order tells the algorithm nothing.
-inline LabelledShapes labelled_shapes(const std::vector<std::vector<Point>>& shapes, std::uint64_t seed) {
+inline LabelledShapes labelled_shapes(const std::vector<std::vector<Point>>& shapes,
+                                      std::uint64_t seed) {
   LabelledShapes out;
   for (std::uint32_t s = 0; s < shapes.size(); ++s) {
     out.shape_sizes.push_back(static_cast<std::uint32_t>(shapes[s].size()));
@@ -62,7 +63,8 @@ inline std::string check_curve_order(const Result& result, const LabelledShapes&
     }
     const std::uint32_t shape = truth.labels[curve.indices[0]].shape;
     const std::uint32_t n = truth.shape_sizes[shape];
-    if (shape_done[shape]++) return name + ": shape " + std::to_string(shape) + " split into curves";
+    if (shape_done[shape]++)
+      return name + ": shape " + std::to_string(shape) + " split into curves";
     if (curve.indices.size() != n)
       return name + " has " + std::to_string(curve.indices.size()) + " vertices, its shape " +
              std::to_string(n);

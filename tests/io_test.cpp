@@ -1,21 +1,22 @@
 // The I/O module: text and PLY readers (every format detail and every bad-input case), the result
 // writers (each parsed back by an independent reader here), and the all-or-nothing file write.
+#include "fitconnect/io.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <bit>
-#include <map>
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 
 #include "curve_order.h"
 #include "fitconnect/fitconnect.h"
-#include "fitconnect/io.h"
 
 namespace fitconnect {
 namespace {
@@ -57,7 +58,8 @@ class TempDir : public ::testing::Test {
   }
   std::vector<std::string> listing() const {
     std::vector<std::string> names;
-    for (const auto& e : fs::directory_iterator(dir_)) names.push_back(e.path().filename().string());
+    for (const auto& e : fs::directory_iterator(dir_))
+      names.push_back(e.path().filename().string());
     std::sort(names.begin(), names.end());
     return names;
   }
@@ -86,7 +88,8 @@ TEST(TextReader, OneHeaderLineAtTheTopIsSkipped) {
 }
 
 TEST(TextReader, ASecondHeaderOrALateHeaderIsAnError) {
-  EXPECT_NE(read_error("x,y\nlon,lat\n1,2\n").find("mem.xy:2: not a number: 'lon'"), std::string::npos);
+  EXPECT_NE(read_error("x,y\nlon,lat\n1,2\n").find("mem.xy:2: not a number: 'lon'"),
+            std::string::npos);
   EXPECT_NE(read_error("1 2\nx y\n").find("mem.xy:2: not a number: 'x'"), std::string::npos);
 }
 
@@ -125,7 +128,8 @@ TEST(TextReader, NaNAndInfinityAreRejected) {
               std::string("mem.xy:2: coordinate is NaN or infinite: '") + bad + "'")
         << bad;
     // Not even as the first line, where a header would be allowed.
-    EXPECT_NE(read_error(std::string(bad) + " 1\n").find("NaN or infinite"), std::string::npos) << bad;
+    EXPECT_NE(read_error(std::string(bad) + " 1\n").find("NaN or infinite"), std::string::npos)
+        << bad;
   }
 }
 
@@ -221,7 +225,8 @@ TEST(PlyReader, BinaryLittleEndianFloatAndDouble) {
   Bytes d;
   d.put<double>(0.1).put<double>(1e-300).put<double>(-7.0).put<double>(1e300);
   EXPECT_EQ(read_text("ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty double x\n"
-                      "property double y\nend_header\n" + d.data),
+                      "property double y\nend_header\n" +
+                      d.data),
             (std::vector<Point>{{0.1, 1e-300}, {-7, 1e300}}));
 }
 
@@ -234,8 +239,10 @@ TEST(PlyReader, LyingCountIsRejectedBeforeAllocating) {
   Bytes body;
   for (int i = 0; i < 3; ++i) body.put<float>(1.0f).put<float>(2.0f);
   // 10^18 vertices would be 8 EB: the reader must compare with the bytes present, not reserve.
-  const std::string msg = read_error(binary_header(1'000'000'000'000'000'000ull) + body.data, "l.ply");
-  EXPECT_NE(msg.find("l.ply:3: PLY header declares 1000000000000000000 'vertex' elements, but only 24 bytes follow"),
+  const std::string msg =
+      read_error(binary_header(1'000'000'000'000'000'000ull) + body.data, "l.ply");
+  EXPECT_NE(msg.find("l.ply:3: PLY header declares 1000000000000000000 'vertex' elements, but only "
+                     "24 bytes follow"),
             std::string::npos)
       << msg;
   EXPECT_NE(read_error("ply\nformat ascii 1.0\nelement vertex 99999999999\nproperty float x\n"
@@ -264,16 +271,19 @@ TEST(PlyReader, TruncatedFilesGiveClearErrors) {
   // A list element whose lengths run past the end of the file.
   Bytes lists;
   lists.put<std::uint8_t>(200).put<std::int32_t>(1);
-  EXPECT_NE(read_error("ply\nformat binary_little_endian 1.0\nelement meta 1\n"
-                       "property list uchar int v\nelement vertex 1\nproperty float x\nproperty float y\n"
-                       "end_header\n" + lists.data)
-                .find("ends inside 'meta' element 0"),
-            std::string::npos);
+  EXPECT_NE(
+      read_error("ply\nformat binary_little_endian 1.0\nelement meta 1\n"
+                 "property list uchar int v\nelement vertex 1\nproperty float x\nproperty float y\n"
+                 "end_header\n" +
+                 lists.data)
+          .find("ends inside 'meta' element 0"),
+      std::string::npos);
   // ascii: fewer values than the header promises.
-  EXPECT_NE(read_error("ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float y\n"
-                       "end_header\n1.5 2.5\n1.5 2.5\n1.5 2.5\n")
-                .find("ends inside 'vertex' element 3 of 5"),
-            std::string::npos);
+  EXPECT_NE(
+      read_error("ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float y\n"
+                 "end_header\n1.5 2.5\n1.5 2.5\n1.5 2.5\n")
+          .find("ends inside 'vertex' element 3 of 5"),
+      std::string::npos);
   // Header cut off.
   EXPECT_NE(read_error("ply\nformat ascii 1.0\nelement vertex 5\n").find("no 'end_header'"),
             std::string::npos);
@@ -281,51 +291,62 @@ TEST(PlyReader, TruncatedFilesGiveClearErrors) {
 
 TEST(PlyReader, BadHeadersAreRejected) {
   const std::string tail = "property float x\nproperty float y\nend_header\n1 2\n";
-  EXPECT_NE(read_error("ply\nformat binary_big_endian 1.0\nelement vertex 1\n" + tail).find("unsupported PLY format"),
+  EXPECT_NE(read_error("ply\nformat binary_big_endian 1.0\nelement vertex 1\n" + tail)
+                .find("unsupported PLY format"),
             std::string::npos);
-  EXPECT_NE(read_error("ply\nelement vertex 1\n" + tail).find("no 'format' line"), std::string::npos);
-  EXPECT_NE(read_error("ply\nformat ascii 1.0\nelement point 1\n" + tail).find("no 'element vertex'"),
+  EXPECT_NE(read_error("ply\nelement vertex 1\n" + tail).find("no 'format' line"),
             std::string::npos);
-  EXPECT_NE(read_error("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float z\n"
-                       "end_header\n1 2\n")
-                .find("needs properties x and y"),
-            std::string::npos);
+  EXPECT_NE(
+      read_error("ply\nformat ascii 1.0\nelement point 1\n" + tail).find("no 'element vertex'"),
+      std::string::npos);
+  EXPECT_NE(
+      read_error("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float z\n"
+                 "end_header\n1 2\n")
+          .find("needs properties x and y"),
+      std::string::npos);
   EXPECT_NE(read_error("ply\nformat ascii 1.0\nelement vertex 1\nproperty int x\nproperty float y\n"
                        "end_header\n1 2\n")
                 .find("'x' must be float or double"),
             std::string::npos);
-  EXPECT_NE(read_error("ply\nformat ascii 1.0\nproperty float x\n" + tail).find("property before any element"),
+  EXPECT_NE(read_error("ply\nformat ascii 1.0\nproperty float x\n" + tail)
+                .find("property before any element"),
             std::string::npos);
-  EXPECT_NE(read_error("ply\nformat ascii 1.0\nelement vertex 0\n" + tail).find("no points"), std::string::npos);
+  EXPECT_NE(read_error("ply\nformat ascii 1.0\nelement vertex 0\n" + tail).find("no points"),
+            std::string::npos);
 }
 
 TEST(PlyReader, HeaderErrorsNameTheLine) {
-  EXPECT_EQ(read_error("ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\nproperty float y\n"
-                       "end_header\n1 2\n",
-                       "m.ply"),
-            "m.ply:4: unknown PLY property type: 'quad'");
+  EXPECT_EQ(
+      read_error("ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\nproperty float y\n"
+                 "end_header\n1 2\n",
+                 "m.ply"),
+      "m.ply:4: unknown PLY property type: 'quad'");
 }
 
 TEST(PlyReader, NonFiniteAndNonNumericValuesAreRejected) {
-  EXPECT_NE(read_error("ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
-                       "end_header\n1 2\nnan 3\n")
-                .find("mem.xy:8: vertex 1 has a NaN or infinite coordinate"),
-            std::string::npos);
-  EXPECT_EQ(read_error("ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
-                       "end_header\n1 2\nabc 3\n",
-                       "m.ply"),
-            "m.ply:8: not a number: 'abc'");
+  EXPECT_NE(
+      read_error("ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+                 "end_header\n1 2\nnan 3\n")
+          .find("mem.xy:8: vertex 1 has a NaN or infinite coordinate"),
+      std::string::npos);
+  EXPECT_EQ(
+      read_error("ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+                 "end_header\n1 2\nabc 3\n",
+                 "m.ply"),
+      "m.ply:8: not a number: 'abc'");
   Bytes body;
   body.put<float>(1.0f).put<float>(std::numeric_limits<float>::infinity());
-  EXPECT_NE(read_error(binary_header(1) + body.data).find("vertex 0 has a NaN or infinite coordinate"),
-            std::string::npos);
+  EXPECT_NE(
+      read_error(binary_header(1) + body.data).find("vertex 0 has a NaN or infinite coordinate"),
+      std::string::npos);
 }
 
 TEST(PlyReader, AsciiNaNNamesTheLine) {
-  EXPECT_EQ(read_error("ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
-                       "end_header\n1 2\nnan 3\n",
-                       "m.ply"),
-            "m.ply:8: vertex 1 has a NaN or infinite coordinate");
+  EXPECT_EQ(
+      read_error("ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+                 "end_header\n1 2\nnan 3\n",
+                 "m.ply"),
+      "m.ply:8: vertex 1 has a NaN or infinite coordinate");
 }
 
 TEST_F(TempDir, PlyFromAFile) {
@@ -341,8 +362,8 @@ TEST_F(TempDir, PlyFromAFile) {
 /// and a merged duplicate.
 Result sample_result() {
   Result r;
-  const std::vector<Point> in{{0, 0}, {1, 0}, {1, 1}, {0, 1}, {5, 5}, {6, 5.5}, {7, 5}, {0.1, 1e-300},
-                              {0, 0}};
+  const std::vector<Point> in{{0, 0},   {1, 0}, {1, 1},        {0, 1}, {5, 5},
+                              {6, 5.5}, {7, 5}, {0.1, 1e-300}, {0, 0}};
   r.samples.resize(in.size());
   for (std::size_t i = 0; i < in.size(); ++i) r.samples[i].position = in[i];
   Curve a{true, {0, 1, 2, 3}, {}, {0.5, 0.25, 1.0 / 3.0}};
@@ -436,10 +457,11 @@ TEST_F(TempDir, JsonRoundTripWithoutDetailsDerivesClassesFromCurves) {
   write_result(p, r, sample_input(), Format::json);
   const Result back = read_result_json(p);
   expect_same_curves(r, back);
-  const SampleClass expected[] = {SampleClass::curve,    SampleClass::curve, SampleClass::curve,
-                                  SampleClass::curve,    SampleClass::terminus,
-                                  SampleClass::curve,  // a corner reads back as a curve vertex
-                                  SampleClass::terminus, SampleClass::removed, SampleClass::removed};
+  const SampleClass expected[] = {
+      SampleClass::curve,    SampleClass::curve,    SampleClass::curve,
+      SampleClass::curve,    SampleClass::terminus,
+      SampleClass::curve,  // a corner reads back as a curve vertex
+      SampleClass::terminus, SampleClass::removed,  SampleClass::removed};
   for (std::size_t i = 0; i < r.samples.size(); ++i) {
     EXPECT_EQ(back.samples[i].kind, expected[i]) << i;
     EXPECT_EQ(back.samples[i].curve, r.samples[i].curve) << i;
@@ -451,7 +473,8 @@ TEST(JsonWriter, SchemaKeysAndValues) {
   const auto doc = nlohmann::ordered_json::parse(to_json(r));
   std::vector<std::string> keys;
   for (const auto& [k, v] : doc.items()) keys.push_back(k);
-  EXPECT_EQ(keys, (std::vector<std::string>{"format", "version", "input_count", "curves", "removed", "stats"}));
+  EXPECT_EQ(keys, (std::vector<std::string>{"format", "version", "input_count", "curves", "removed",
+                                            "stats"}));
   EXPECT_EQ(doc["format"], "fitconnect");
   EXPECT_EQ(doc["version"], 1);
   EXPECT_EQ(doc["input_count"], 9);
@@ -463,8 +486,9 @@ TEST(JsonWriter, SchemaKeysAndValues) {
   EXPECT_EQ(doc["curves"][0]["noise"]["rms"].get<double>(), 1.0 / 3.0);
   std::vector<std::string> stats;
   for (const auto& [k, v] : doc["stats"].items()) stats.push_back(k);
-  EXPECT_EQ(stats, (std::vector<std::string>{"method", "seconds", "passes", "visits", "fits",
-                                             "operations", "pass_cap_hit", "duplicates", "threads"}));
+  EXPECT_EQ(stats,
+            (std::vector<std::string>{"method", "seconds", "passes", "visits", "fits", "operations",
+                                      "pass_cap_hit", "duplicates", "threads"}));
   EXPECT_EQ(doc["stats"]["operations"], 1234);
   EXPECT_FALSE(doc.contains("samples"));
 
@@ -490,7 +514,8 @@ TEST(JsonWriter, DoublesRoundTripExactly) {
     c.indices.push_back(i);
     c.points.push_back({x, -x / 3});
   }
-  c.points.push_back({std::numeric_limits<double>::denorm_min(), std::numeric_limits<double>::max()});
+  c.points.push_back(
+      {std::numeric_limits<double>::denorm_min(), std::numeric_limits<double>::max()});
   c.indices.push_back(200);
   r.samples.resize(201);
   for (Sample& s : r.samples) s.kind = SampleClass::curve, s.curve = 0;
@@ -626,7 +651,8 @@ TEST(GeoJsonWriter, FeatureCollectionOfLineStrings) {
     EXPECT_EQ(f["properties"]["closed"], r.curves[c].closed);
     EXPECT_EQ(f["geometry"]["type"], "LineString");
     std::vector<Point> coords;
-    for (const auto& xy : f["geometry"]["coordinates"]) coords.push_back({xy[0].get<double>(), xy[1].get<double>()});
+    for (const auto& xy : f["geometry"]["coordinates"])
+      coords.push_back({xy[0].get<double>(), xy[1].get<double>()});
     EXPECT_EQ(coords, polyline(r.curves[c]));
   }
 }
@@ -645,7 +671,8 @@ std::vector<Element> parse_xml(const std::string& text, std::string& error) {
     i = end + 1;
     if (tag.starts_with("?")) continue;
     if (tag.starts_with("/")) {
-      if (stack.empty() || stack.back() != tag.substr(1)) return error = "mismatched </" + tag + ">", out;
+      if (stack.empty() || stack.back() != tag.substr(1))
+        return error = "mismatched </" + tag + ">", out;
       stack.pop_back();
       continue;
     }
@@ -760,7 +787,8 @@ TEST_F(TempDir, WriteIntoAMissingFolderNamesItAndCreatesNothing) {
     write_result(target, sample_result(), sample_input(), Format::json);
     ADD_FAILURE() << "no exception";
   } catch (const IoError& e) {
-    EXPECT_NE(std::string(e.what()).find((dir_ / "no" / "such").string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find((dir_ / "no" / "such").string()), std::string::npos)
+        << e.what();
   }
   EXPECT_TRUE(listing().empty());
   EXPECT_THROW(write_result(dir_, sample_result(), sample_input(), Format::json), IoError);

@@ -24,10 +24,12 @@ TEST_P(HnnShapes, EveryClosedCurveVisitsEverySampleOnceInOrder) {
   EXPECT_EQ(test::check_curve_order(r, truth), "");
   EXPECT_TRUE(r.removed().empty());
   EXPECT_EQ(r.stats.method, "hnn-crust");
-  for (std::size_t i = 0; i < r.samples.size(); ++i) EXPECT_EQ(r.samples[i].kind, SampleClass::curve) << i;
+  for (std::size_t i = 0; i < r.samples.size(); ++i)
+    EXPECT_EQ(r.samples[i].kind, SampleClass::curve) << i;
   // Output positions are the input positions for HNN-Crust.
   for (const Curve& c : r.curves)
-    for (std::size_t k = 0; k < c.indices.size(); ++k) EXPECT_EQ(c.points[k], truth.points[c.indices[k]]);
+    for (std::size_t k = 0; k < c.indices.size(); ++k)
+      EXPECT_EQ(c.points[k], truth.points[c.indices[k]]);
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, HnnShapes,

@@ -1,4 +1,5 @@
-// `fitconnect reconstruct`: read a point file, reconstruct the curves, write them or summarise them.
+// `fitconnect reconstruct`: read a point file, reconstruct the curves, write them or summarise
+// them.
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -36,9 +37,9 @@ void print_summary(std::ostream& out, const Result& r, std::size_t n_points) {
   for (const Curve& c : r.curves) closed += c.closed;
   char seconds[32];
   std::snprintf(seconds, sizeof seconds, "%.3f", r.stats.seconds);
-  out << plural(n_points, "point") << " -> " << plural(r.curves.size(), "curve")
-      << " (" << closed << " closed, " << r.curves.size() - closed << " open) by " << r.stats.method
-      << " in " << seconds << " s\n";
+  out << plural(n_points, "point") << " -> " << plural(r.curves.size(), "curve") << " (" << closed
+      << " closed, " << r.curves.size() - closed << " open) by " << r.stats.method << " in "
+      << seconds << " s\n";
   for (std::size_t c = 0; c < r.curves.size() && c < kListedCurves; ++c)
     out << "  curve " << c << ": " << (r.curves[c].closed ? "closed" : "open") << ", "
         << r.curves[c].indices.size() << " vertices\n";

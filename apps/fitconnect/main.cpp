@@ -8,18 +8,21 @@
 
 int main(int argc, char** argv) {
   using namespace fitconnect;
-  CLI::App app{"fitconnect: turn unordered, noisy 2D points into curves (FitConnect, CGF 2018).\n"
-               "Example: fitconnect reconstruct points.xy -o curves.json",
-               "fitconnect"};
+  CLI::App app{
+      "fitconnect: turn unordered, noisy 2D points into curves (FitConnect, CGF 2018).\n"
+      "Example: fitconnect reconstruct points.xy -o curves.json",
+      "fitconnect"};
   app.set_version_flag("--version", "fitconnect " + version());
   app.require_subcommand(1);
-  app.footer("Run 'fitconnect COMMAND --help' for a command's options.\n"
-             "Exit codes: 0 success, 2 bad usage or bad input, 1 internal error.");
+  app.footer(
+      "Run 'fitconnect COMMAND --help' for a command's options.\n"
+      "Exit codes: 0 success, 2 bad usage or bad input, 1 internal error.");
   std::vector<std::pair<CLI::App*, cli::Action>> commands;
   // Each add_*_command registers one subcommand on `app` and returns its action; pair the action
   // with the subcommand it just added. One line per command:
   auto add = [&](cli::Action action) {
-    commands.emplace_back(app.get_subcommands([](CLI::App*) { return true; }).back(), std::move(action));
+    commands.emplace_back(app.get_subcommands([](CLI::App*) { return true; }).back(),
+                          std::move(action));
   };
   add(cli::add_reconstruct_command(app));
   try {

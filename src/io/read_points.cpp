@@ -69,7 +69,8 @@ std::vector<std::string_view> split_fields(std::string_view line) {
     while (j < line.size() && !is_space(line[j]) && line[j] != ',') ++j;
     fields.push_back(line.substr(i, j - i));
     while (j < line.size() && is_space(line[j])) ++j;
-    if (j < line.size() && line[j] == ',') ++j;  // the comma ends this field; "1,,2" has an empty one
+    if (j < line.size() && line[j] == ',')
+      ++j;  // the comma ends this field; "1,,2" has an empty one
     i = j;
   }
   return fields;
@@ -86,7 +87,8 @@ std::vector<Point> read_text(std::string_view data, const std::string& name) {
     std::string_view line = data.substr(pos, eol - pos);
     pos = eol + 1;
     ++line_no;
-    if (const auto hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
+    if (const auto hash = line.find('#'); hash != std::string_view::npos)
+      line = line.substr(0, hash);
     line = trim(line);
     if (line.empty()) continue;
     const auto fields = split_fields(line);
@@ -100,7 +102,8 @@ std::vector<Point> read_text(std::string_view data, const std::string& name) {
     if (fields.size() < 2) fail(name, line_no, "expected two coordinates 'x y', found one", line);
     for (int c = 0; c < 2; ++c) {
       const NumberStatus status = c == 0 ? first : parse_double(fields[1], xy[1]);
-      if (status == NumberStatus::out_of_range) fail(name, line_no, "number out of range", fields[c]);
+      if (status == NumberStatus::out_of_range)
+        fail(name, line_no, "number out of range", fields[c]);
       if (status == NumberStatus::not_a_number)
         fail(name, line_no, "not a number", fields[c].empty() ? line : fields[c]);
       if (!std::isfinite(xy[c])) fail(name, line_no, "coordinate is NaN or infinite", fields[c]);
@@ -109,8 +112,9 @@ std::vector<Point> read_text(std::string_view data, const std::string& name) {
   }
   if (points.empty())
     throw InvalidInput(name + ": no points" +
-                       (data.find_first_not_of(" \t\r\n\v\f") == std::string_view::npos ? std::string(" (the file is empty)")
-                                           : std::string(" (only comments, blank lines or a header)")));
+                       (data.find_first_not_of(" \t\r\n\v\f") == std::string_view::npos
+                            ? std::string(" (the file is empty)")
+                            : std::string(" (only comments, blank lines or a header)")));
   return points;
 }
 
@@ -120,11 +124,11 @@ enum class PlyType { i8, u8, i16, u16, i32, u32, f32, f64 };
 
 bool ply_type(std::string_view s, PlyType& t) {
   static constexpr std::pair<std::string_view, PlyType> kTypes[] = {
-      {"char", PlyType::i8},     {"int8", PlyType::i8},     {"uchar", PlyType::u8},
-      {"uint8", PlyType::u8},    {"short", PlyType::i16},   {"int16", PlyType::i16},
-      {"ushort", PlyType::u16},  {"uint16", PlyType::u16},  {"int", PlyType::i32},
-      {"int32", PlyType::i32},   {"uint", PlyType::u32},    {"uint32", PlyType::u32},
-      {"float", PlyType::f32},   {"float32", PlyType::f32}, {"double", PlyType::f64},
+      {"char", PlyType::i8},    {"int8", PlyType::i8},     {"uchar", PlyType::u8},
+      {"uint8", PlyType::u8},   {"short", PlyType::i16},   {"int16", PlyType::i16},
+      {"ushort", PlyType::u16}, {"uint16", PlyType::u16},  {"int", PlyType::i32},
+      {"int32", PlyType::i32},  {"uint", PlyType::u32},    {"uint32", PlyType::u32},
+      {"float", PlyType::f32},  {"float32", PlyType::f32}, {"double", PlyType::f64},
       {"float64", PlyType::f64}};
   for (const auto& [n, v] : kTypes)
     if (n == s) return t = v, true;
@@ -133,10 +137,18 @@ bool ply_type(std::string_view s, PlyType& t) {
 
 std::size_t ply_size(PlyType t) {
   switch (t) {
-    case PlyType::i8: case PlyType::u8: return 1;
-    case PlyType::i16: case PlyType::u16: return 2;
-    case PlyType::i32: case PlyType::u32: case PlyType::f32: return 4;
-    case PlyType::f64: return 8;
+    case PlyType::i8:
+    case PlyType::u8:
+      return 1;
+    case PlyType::i16:
+    case PlyType::u16:
+      return 2;
+    case PlyType::i32:
+    case PlyType::u32:
+    case PlyType::f32:
+      return 4;
+    case PlyType::f64:
+      return 8;
   }
   return 1;
 }
@@ -157,20 +169,50 @@ struct PlyElement {
 
 /// Reads one little-endian binary value at data[pos] as a double (bounds checked by the caller).
 double read_binary(const char* p, PlyType t) {
-  static_assert(std::endian::native == std::endian::little || std::endian::native == std::endian::big);
+  static_assert(std::endian::native == std::endian::little ||
+                std::endian::native == std::endian::big);
   unsigned char b[8];
   const std::size_t n = ply_size(t);
   std::memcpy(b, p, n);
   if constexpr (std::endian::native == std::endian::big) std::reverse(b, b + n);
   switch (t) {
-    case PlyType::i8: { std::int8_t v; std::memcpy(&v, b, 1); return v; }
-    case PlyType::u8: return b[0];
-    case PlyType::i16: { std::int16_t v; std::memcpy(&v, b, 2); return v; }
-    case PlyType::u16: { std::uint16_t v; std::memcpy(&v, b, 2); return v; }
-    case PlyType::i32: { std::int32_t v; std::memcpy(&v, b, 4); return v; }
-    case PlyType::u32: { std::uint32_t v; std::memcpy(&v, b, 4); return v; }
-    case PlyType::f32: { float v; std::memcpy(&v, b, 4); return v; }
-    case PlyType::f64: { double v; std::memcpy(&v, b, 8); return v; }
+    case PlyType::i8: {
+      std::int8_t v;
+      std::memcpy(&v, b, 1);
+      return v;
+    }
+    case PlyType::u8:
+      return b[0];
+    case PlyType::i16: {
+      std::int16_t v;
+      std::memcpy(&v, b, 2);
+      return v;
+    }
+    case PlyType::u16: {
+      std::uint16_t v;
+      std::memcpy(&v, b, 2);
+      return v;
+    }
+    case PlyType::i32: {
+      std::int32_t v;
+      std::memcpy(&v, b, 4);
+      return v;
+    }
+    case PlyType::u32: {
+      std::uint32_t v;
+      std::memcpy(&v, b, 4);
+      return v;
+    }
+    case PlyType::f32: {
+      float v;
+      std::memcpy(&v, b, 4);
+      return v;
+    }
+    case PlyType::f64: {
+      double v;
+      std::memcpy(&v, b, 8);
+      return v;
+    }
   }
   return 0;
 }
@@ -229,16 +271,20 @@ class PlyReader {
       if (words[0] == "end_header") break;
       if (words[0] == "format") {
         if (words.size() < 2) fail_here("PLY format line is incomplete", line);
-        if (words[1] == "ascii") binary_ = false;
-        else if (words[1] == "binary_little_endian") binary_ = true;
-        else fail_here("unsupported PLY format (only ascii and binary_little_endian)", line);
+        if (words[1] == "ascii")
+          binary_ = false;
+        else if (words[1] == "binary_little_endian")
+          binary_ = true;
+        else
+          fail_here("unsupported PLY format (only ascii and binary_little_endian)", line);
         have_format = true;
       } else if (words[0] == "element") {
         if (words.size() != 3) fail_here("expected 'element NAME COUNT'", line);
         PlyElement e;
         e.name = std::string(words[1]);
         e.header_line = line_;
-        const auto [end, ec] = std::from_chars(words[2].data(), words[2].data() + words[2].size(), e.count);
+        const auto [end, ec] =
+            std::from_chars(words[2].data(), words[2].data() + words[2].size(), e.count);
         if (ec != std::errc() || end != words[2].data() + words[2].size())
           fail_here("element count is not a non-negative integer", words[2]);
         elements_.push_back(std::move(e));
@@ -272,10 +318,12 @@ class PlyReader {
       if (p.name != "x" && p.name != "y") continue;
       if (p.is_list) throw InvalidInput(name_ + ": PLY vertex property '" + p.name + "' is a list");
       if (p.type != PlyType::f32 && p.type != PlyType::f64)
-        throw InvalidInput(name_ + ": PLY vertex property '" + p.name + "' must be float or double");
+        throw InvalidInput(name_ + ": PLY vertex property '" + p.name +
+                           "' must be float or double");
       ++found;
     }
-    if (found != 2) throw InvalidInput(name_ + ": PLY vertex element needs properties x and y (once each)");
+    if (found != 2)
+      throw InvalidInput(name_ + ": PLY vertex element needs properties x and y (once each)");
   }
 
   /// Bytes (binary) or characters (ascii) that one instance of e needs at the very least.
@@ -296,12 +344,14 @@ class PlyReader {
     if (e.count > (remaining + slack) / need)
       throw InvalidInput(name_ + ":" + std::to_string(e.header_line) + ": PLY header declares " +
                          std::to_string(e.count) + " '" + e.name + "' elements, but only " +
-                         std::to_string(remaining) + " bytes follow (truncated file or wrong count)");
+                         std::to_string(remaining) +
+                         " bytes follow (truncated file or wrong count)");
   }
 
   [[noreturn]] void truncated(const PlyElement& e, std::uint64_t i) const {
-    throw InvalidInput(name_ + ": PLY file ends inside '" + e.name + "' element " + std::to_string(i) +
-                       " of " + std::to_string(e.count) + " (truncated file or wrong count)");
+    throw InvalidInput(name_ + ": PLY file ends inside '" + e.name + "' element " +
+                       std::to_string(i) + " of " + std::to_string(e.count) +
+                       " (truncated file or wrong count)");
   }
 
   // ascii: one whitespace-separated token; counts lines for messages.
@@ -366,12 +416,15 @@ class PlyReader {
       for (const PlyProperty& p : e.properties) {
         const double v = read_property(e, i, p);
         if (line == 0) line = token_line_;
-        if (p.name == "x") q.x = v;
-        else if (p.name == "y") q.y = v;
+        if (p.name == "x")
+          q.x = v;
+        else if (p.name == "y")
+          q.y = v;
       }
       if (!std::isfinite(q.x) || !std::isfinite(q.y)) {
         const std::string where = binary_ ? name_ : name_ + ":" + std::to_string(line);
-        throw InvalidInput(where + ": vertex " + std::to_string(i) + " has a NaN or infinite coordinate");
+        throw InvalidInput(where + ": vertex " + std::to_string(i) +
+                           " has a NaN or infinite coordinate");
       }
       points.push_back(q);
     }

@@ -1,6 +1,6 @@
 // The result JSON (schema in docs/formats.md): writing it and reading it back. Keys are written in
-// schema order (ordered_json) and doubles with nlohmann's shortest round-trip representation, so the
-// same result always gives the same bytes and reading them back gives the same doubles.
+// schema order (ordered_json) and doubles with nlohmann's shortest round-trip representation, so
+// the same result always gives the same bytes and reading them back gives the same doubles.
 #include <cmath>
 #include <fstream>
 #include <iterator>
@@ -45,7 +45,8 @@ Json sample_json(const Sample& s) {
   throw InvalidInput(name + ": " + where + ": " + why);
 }
 
-const Json& member(const Json& obj, const char* key, const std::string& name, const std::string& where) {
+const Json& member(const Json& obj, const char* key, const std::string& name,
+                   const std::string& where) {
   if (!obj.is_object()) bad(name, where, "expected an object");
   const auto it = obj.find(key);
   if (it == obj.end()) bad(name, where, std::string("missing \"") + key + "\"");
@@ -65,10 +66,12 @@ std::uint64_t count(const Json& j, const std::string& name, const std::string& w
   return j.get<std::uint64_t>();
 }
 
-std::uint32_t index(const Json& j, std::uint64_t n, const std::string& name, const std::string& where) {
+std::uint32_t index(const Json& j, std::uint64_t n, const std::string& name,
+                    const std::string& where) {
   const std::uint64_t i = count(j, name, where);
-  if (i >= n) bad(name, where, "index " + std::to_string(i) + " out of range (input_count " +
-                                   std::to_string(n) + ")");
+  if (i >= n)
+    bad(name, where,
+        "index " + std::to_string(i) + " out of range (input_count " + std::to_string(n) + ")");
   return static_cast<std::uint32_t>(i);
 }
 
@@ -95,7 +98,8 @@ const Json& array(const Json& j, const std::string& name, const std::string& whe
 SampleClass sample_class(const Json& j, const std::string& name, const std::string& where) {
   if (j.is_string()) {
     const auto s = j.get<std::string>();
-    for (SampleClass k : {SampleClass::curve, SampleClass::terminus, SampleClass::corner, SampleClass::removed})
+    for (SampleClass k :
+         {SampleClass::curve, SampleClass::terminus, SampleClass::corner, SampleClass::removed})
       if (to_string(k) == s) return k;
   }
   bad(name, where, "expected \"curve\", \"terminus\", \"corner\" or \"removed\"");
@@ -124,10 +128,14 @@ std::string to_json(const Result& result, const WriteOptions& options) {
   doc["curves"] = std::move(curves);
   doc["removed"] = result.removed();
   const Stats& s = result.stats;
-  doc["stats"] = Json{{"method", s.method},         {"seconds", s.seconds},
-                      {"passes", s.passes},         {"visits", s.visits},
-                      {"fits", s.fits},             {"operations", s.operations},
-                      {"pass_cap_hit", s.pass_cap_hit}, {"duplicates", s.duplicates},
+  doc["stats"] = Json{{"method", s.method},
+                      {"seconds", s.seconds},
+                      {"passes", s.passes},
+                      {"visits", s.visits},
+                      {"fits", s.fits},
+                      {"operations", s.operations},
+                      {"pass_cap_hit", s.pass_cap_hit},
+                      {"duplicates", s.duplicates},
                       {"threads", s.threads}};
   if (options.details) {
     Json samples = Json::array();
@@ -151,7 +159,8 @@ Result parse_result_json(std::string_view text, const std::string& name) {
   if (format != "fitconnect") bad(name, "\"format\"", "expected \"fitconnect\"");
   if (count(member(doc, "version", name, "document"), name, "\"version\"") != 1)
     bad(name, "\"version\"", "unsupported version (this reader knows version 1)");
-  const std::uint64_t n = count(member(doc, "input_count", name, "document"), name, "\"input_count\"");
+  const std::uint64_t n =
+      count(member(doc, "input_count", name, "document"), name, "\"input_count\"");
   if (n >= Sample::none) bad(name, "\"input_count\"", "too large");
 
   Result r;
@@ -168,7 +177,8 @@ Result parse_result_json(std::string_view text, const std::string& name) {
     for (std::size_t k = 0; k < idx.size(); ++k) {
       const std::string at = where + ".indices[" + std::to_string(k) + "]";
       const std::uint32_t i = index(idx[k], n, name, at);
-      if (r.samples[i].curve != Sample::none) bad(name, at, "sample " + std::to_string(i) + " is on two curves");
+      if (r.samples[i].curve != Sample::none)
+        bad(name, at, "sample " + std::to_string(i) + " is on two curves");
       c.indices.push_back(i);
       c.points.push_back(point(pts[k], name, where + ".points[" + std::to_string(k) + "]"));
       Sample& s = r.samples[i];
@@ -181,7 +191,8 @@ Result parse_result_json(std::string_view text, const std::string& name) {
     }
     if (const auto it = jc.find("noise"); it != jc.end()) {
       c.noise.max = number(member(*it, "max", name, where + ".noise"), name, where + ".noise.max");
-      c.noise.mean = number(member(*it, "mean", name, where + ".noise"), name, where + ".noise.mean");
+      c.noise.mean =
+          number(member(*it, "mean", name, where + ".noise"), name, where + ".noise.mean");
       c.noise.rms = number(member(*it, "rms", name, where + ".noise"), name, where + ".noise.rms");
     }
     r.curves.push_back(std::move(c));
@@ -190,7 +201,8 @@ Result parse_result_json(std::string_view text, const std::string& name) {
   for (std::size_t k = 0; k < removed.size(); ++k) {
     const std::string at = "removed[" + std::to_string(k) + "]";
     const std::uint32_t i = index(removed[k], n, name, at);
-    if (r.samples[i].curve != Sample::none) bad(name, at, "sample " + std::to_string(i) + " is also on a curve");
+    if (r.samples[i].curve != Sample::none)
+      bad(name, at, "sample " + std::to_string(i) + " is also on a curve");
   }
   const Json& st = member(doc, "stats", name, "document");
   const std::string sw = "\"stats\"";
@@ -204,7 +216,8 @@ Result parse_result_json(std::string_view text, const std::string& name) {
   r.stats.operations = count(member(st, "operations", name, sw), name, sw + ".operations");
   r.stats.pass_cap_hit = boolean(member(st, "pass_cap_hit", name, sw), name, sw + ".pass_cap_hit");
   r.stats.duplicates = count(member(st, "duplicates", name, sw), name, sw + ".duplicates");
-  r.stats.threads = static_cast<unsigned>(count(member(st, "threads", name, sw), name, sw + ".threads"));
+  r.stats.threads =
+      static_cast<unsigned>(count(member(st, "threads", name, sw), name, sw + ".threads"));
 
   if (const auto it = doc.find("samples"); it != doc.end()) {
     const Json& samples = array(*it, name, "\"samples\"");
@@ -214,21 +227,27 @@ Result parse_result_json(std::string_view text, const std::string& name) {
       const Json& js = samples[i];
       Sample s;
       s.kind = sample_class(member(js, "class", name, where), name, where + ".class");
-      s.curve = index_or_none(member(js, "curve", name, where), r.curves.size(), name, where + ".curve");
-      if (s.curve != r.samples[i].curve) bad(name, where + ".curve", "disagrees with the curves array");
+      s.curve =
+          index_or_none(member(js, "curve", name, where), r.curves.size(), name, where + ".curve");
+      if (s.curve != r.samples[i].curve)
+        bad(name, where + ".curve", "disagrees with the curves array");
       s.position = point(member(js, "position", name, where), name, where + ".position");
       const Json& fit = member(js, "fit", name, where);
       if (!fit.is_null()) {
         s.has_fit = true;
-        s.fit_center = point(member(fit, "center", name, where + ".fit"), name, where + ".fit.center");
-        s.fit_radius = number(member(fit, "radius", name, where + ".fit"), name, where + ".fit.radius");
-        s.fit_is_line = boolean(member(fit, "line", name, where + ".fit"), name, where + ".fit.line");
+        s.fit_center =
+            point(member(fit, "center", name, where + ".fit"), name, where + ".fit.center");
+        s.fit_radius =
+            number(member(fit, "radius", name, where + ".fit"), name, where + ".fit.radius");
+        s.fit_is_line =
+            boolean(member(fit, "line", name, where + ".fit"), name, where + ".fit.line");
         if (const auto nit = fit.find("normal"); nit != fit.end())
           s.normal = point(*nit, name, where + ".fit.normal");
       }
       s.noise = number(member(js, "noise", name, where), name, where + ".noise");
       s.rms_residual = number(member(js, "rms", name, where), name, where + ".rms");
-      s.duplicate_of = index_or_none(member(js, "duplicate_of", name, where), n, name, where + ".duplicate_of");
+      s.duplicate_of =
+          index_or_none(member(js, "duplicate_of", name, where), n, name, where + ".duplicate_of");
       r.samples[i] = s;
     }
   }

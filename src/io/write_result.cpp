@@ -66,10 +66,10 @@ void write_geojson(std::ostream& out, const Result& r) {
     Json coords = Json::array();
     for (const Point& p : curve.points) coords.push_back({p.x, p.y});
     if (curve.closed && !curve.points.empty()) coords.push_back(coords.front());
-    features.push_back(Json{{"type", "Feature"},
-                            {"properties", {{"curve", c}, {"closed", curve.closed},
-                                            {"vertices", curve.points.size()}}},
-                            {"geometry", {{"type", "LineString"}, {"coordinates", std::move(coords)}}}});
+    features.push_back(Json{
+        {"type", "Feature"},
+        {"properties", {{"curve", c}, {"closed", curve.closed}, {"vertices", curve.points.size()}}},
+        {"geometry", {{"type", "LineString"}, {"coordinates", std::move(coords)}}}});
   }
   out << Json{{"type", "FeatureCollection"}, {"features", std::move(features)}}.dump() << '\n';
 }
@@ -131,7 +131,8 @@ Format parse_format(const std::string& name) {
   if (n == "xy" || n == "txt") return Format::xy;
   if (n == "svg") return Format::svg;
   if (n == "geojson") return Format::geojson;
-  throw InvalidInput("unknown output format '" + name + "' (expected json, obj, xy, svg or geojson)");
+  throw InvalidInput("unknown output format '" + name +
+                     "' (expected json, obj, xy, svg or geojson)");
 }
 
 Format format_from_path(const std::filesystem::path& path) {
@@ -149,11 +150,21 @@ Format format_from_path(const std::filesystem::path& path) {
 void write_result(std::ostream& out, const Result& result, std::span<const Point> input,
                   Format format, const WriteOptions& options) {
   switch (format) {
-    case Format::json: out << to_json(result, options); break;
-    case Format::obj: write_obj(out, result); break;
-    case Format::xy: write_xy(out, result); break;
-    case Format::svg: write_svg(out, result, input); break;
-    case Format::geojson: write_geojson(out, result); break;
+    case Format::json:
+      out << to_json(result, options);
+      break;
+    case Format::obj:
+      write_obj(out, result);
+      break;
+    case Format::xy:
+      write_xy(out, result);
+      break;
+    case Format::svg:
+      write_svg(out, result, input);
+      break;
+    case Format::geojson:
+      write_geojson(out, result);
+      break;
   }
   out.flush();
   if (!out) throw IoError("write failed");

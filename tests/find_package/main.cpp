@@ -1,12 +1,12 @@
 // Uses the installed headers and library: reconstruct a circle, write and re-read its JSON.
+#include <fitconnect/fitconnect.h>
+#include <fitconnect/io.h>
+
 #include <cmath>
 #include <iostream>
 #include <numbers>
 #include <sstream>
 #include <vector>
-
-#include <fitconnect/fitconnect.h>
-#include <fitconnect/io.h>
 
 int main() {
   std::vector<fitconnect::Point> points;
