@@ -16,3 +16,5 @@ function(fitconnect_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+
+fitconnect_add_test(metrics_test metrics_test.cpp)

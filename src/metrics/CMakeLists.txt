@@ -1,2 +1,5 @@
-# metrics module sources are added here
-target_sources(fitconnect PRIVATE)
+# metrics module: error measures against circles and ground-truth polylines, eval scoring.
+target_sources(fitconnect PRIVATE
+  segment_grid.cpp
+  metrics.cpp
+)
