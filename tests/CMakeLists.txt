@@ -18,3 +18,4 @@ endfunction()
 
 
 fitconnect_add_test(metrics_test metrics_test.cpp)
+fitconnect_add_test(svg_test svg_test.cpp)

@@ -1,2 +1,6 @@
-# sample module sources are added here
-target_sources(fitconnect PRIVATE)
+# sample module: shapes with a known truth, lfs, sampling and noise, truth files, SVG reader.
+target_sources(fitconnect PRIVATE
+  sample.cpp
+  svg.cpp
+  truth.cpp
+)
