@@ -19,3 +19,4 @@ endfunction()
 
 fitconnect_add_test(metrics_test metrics_test.cpp)
 fitconnect_add_test(svg_test svg_test.cpp)
+fitconnect_add_test(sample_test sample_test.cpp)

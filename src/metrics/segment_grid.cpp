@@ -79,8 +79,17 @@ NearestSegment SegmentGrid::nearest(Point q) const {
       visit(ci, cj);
       continue;
     }
-    for (long i = ci - k; i <= ci + k; ++i) visit(i, cj - k), visit(i, cj + k);
-    for (long j = cj - k + 1; j <= cj + k - 1; ++j) visit(ci - k, j), visit(ci + k, j);
+    // Only the part of the ring inside the grid (a flat grid would otherwise cost O(k) per ring).
+    const long i0 = std::max(ci - k, 0L), i1 = std::min(ci + k, nx_ - 1);
+    const long j0 = std::max(cj - k + 1, 0L), j1 = std::min(cj + k - 1, ny_ - 1);
+    if (cj - k >= 0)
+      for (long i = i0; i <= i1; ++i) visit(i, cj - k);
+    if (cj + k < ny_)
+      for (long i = i0; i <= i1; ++i) visit(i, cj + k);
+    if (ci - k >= 0)
+      for (long j = j0; j <= j1; ++j) visit(ci - k, j);
+    if (ci + k < nx_)
+      for (long j = j0; j <= j1; ++j) visit(ci + k, j);
   }
   return best;
 }

@@ -188,25 +188,54 @@ std::vector<std::vector<double>> local_feature_size(std::span<const Polyline> cu
     for (const auto& c : curves) out.emplace_back(c.points.size(), diag);
     return out;
   }
-  // Uniform re-discretisation: every curve gets points in proportion to its length (>= 8), and
-  // original vertices where the curve turns sharply are not needed: lfs is floored anyway.
+  // A subset of the curves' own vertices, spread by arc length (at most max_points in all, >= 8
+  // per curve). Vertices lie on the true curve; points interpolated on chords would not, and the
+  // chord sag would spoil the second-order (curvature) information the tangent circles rely on.
   std::vector<Point> pts, normals;
   std::vector<std::size_t> first;  // start of each curve's points in pts
+  std::vector<std::vector<double>> at_s;  // arc length of each chosen point, per curve
   for (const ArcParam& ap : params) {
     first.push_back(pts.size());
-    const double len = ap.length();
+    const std::size_t nv = ap.line->points.size();
     const bool closed = ap.line->closed;
-    auto n = std::max<std::size_t>(8, static_cast<std::size_t>(std::round(static_cast<double>(max_points) * len / total)));
-    const std::size_t m = closed ? n : n + 1;
+    const double len = ap.length();
+    const auto want = std::clamp<std::size_t>(
+        static_cast<std::size_t>(std::round(static_cast<double>(max_points) * len / total)), 8, nv);
+    std::vector<std::size_t> pick;
+    if (want >= nv) {
+      for (std::size_t i = 0; i < nv; ++i) pick.push_back(i);
+    } else {
+      // The vertex at or after each target arc length; open curves keep both ends.
+      const std::size_t m = closed ? want : want - 1;
+      for (std::size_t i = 0; i <= m; ++i) {
+        if (closed && i == m) break;
+        const double target = len * static_cast<double>(i) / static_cast<double>(m);
+        auto v = static_cast<std::size_t>(std::lower_bound(ap.s.begin(), ap.s.begin() + static_cast<long>(nv), target) - ap.s.begin());
+        v = std::min(v, nv - 1);
+        if (pick.empty() || v > pick.back()) pick.push_back(v);
+      }
+    }
     const std::size_t k0 = pts.size();
-    for (std::size_t i = 0; i < m; ++i) pts.push_back(ap.at(len * static_cast<double>(i) / static_cast<double>(n)));
-    // Normal at each point: perpendicular to the chord between its neighbours (one-sided at ends).
+    at_s.emplace_back();
+    for (std::size_t v : pick) pts.push_back(ap.line->points[v]), at_s.back().push_back(ap.s[v]);
+    const std::size_t m = pick.size();
+    // Normal at each point: that of the circle through it and its two neighbours, exact on a
+    // circle whatever the spacing (a chord normal is off by O(spacing difference / radius), which
+    // the tangent-circle radius amplifies). Open ends use the perpendicular of their edge.
     for (std::size_t i = 0; i < m; ++i) {
-      const Point prev = (i > 0) ? pts[k0 + i - 1] : (closed ? pts[k0 + m - 1] : pts[k0 + i]);
-      const Point next = (i + 1 < m) ? pts[k0 + i + 1] : (closed ? pts[k0] : pts[k0 + i]);
-      const Point t = next - prev;
-      const double l = norm(t);
-      normals.push_back(l > 0 ? (1.0 / l) * detail::perp(t) : Point{0, 0});
+      const bool has_prev = i > 0 || closed, has_next = i + 1 < m || closed;
+      Point n{0, 0};
+      if (has_prev && has_next && m >= 3) {
+        const Point u = pts[k0 + (i + m - 1) % m] - pts[k0 + i], w = pts[k0 + (i + 1) % m] - pts[k0 + i];
+        const double uu = dot(u, u), ww = dot(w, w);
+        // Proportional to the circumcentre (relative to the point); tends to the chord
+        // perpendicular as the three points become collinear.
+        n = {uu * w.y - ww * u.y, u.x * ww - w.x * uu};
+      } else if (m >= 2) {
+        n = detail::perp(has_next ? pts[k0 + i + 1] - pts[k0 + i] : pts[k0 + i] - pts[k0 + i - 1]);
+      }
+      const double l = norm(n);
+      normals.push_back(l > 0 ? (1.0 / l) * n : Point{0, 0});
     }
   }
   first.push_back(pts.size());
@@ -235,16 +264,21 @@ std::vector<std::vector<double>> local_feature_size(std::span<const Polyline> cu
   std::vector<double> lfs(np);
   for (std::size_t i = 0; i < np; ++i) lfs[i] = std::clamp(grid.nearest(pts[i]).distance, floor, diag);
   for (std::size_t k = 0; k < curves.size(); ++k) {
-    // Values at the re-discretisation, interpolated back to the curve's own vertices.
+    // Values at the chosen vertices, interpolated along arc length to all vertices.
     const ArcParam& ap = params[k];
     const std::size_t n0 = first[k], m = first[k + 1] - n0;
-    const std::size_t n = ap.line->closed ? m : m - 1;
+    const std::vector<double>& sk = at_s[k];
+    const double len = ap.length();
     std::vector<double> v;
     for (std::size_t i = 0; i < ap.line->points.size(); ++i) {
-      const double x = ap.s[i] / ap.length() * static_cast<double>(n);
-      const auto j = std::min<std::size_t>(static_cast<std::size_t>(x), n - 1);
-      const double f = x - static_cast<double>(j);
-      v.push_back(lfs[n0 + j] + f * (lfs[n0 + (j + 1) % m] - lfs[n0 + j]));
+      const double s = ap.s[i];
+      auto j = static_cast<std::size_t>(std::upper_bound(sk.begin(), sk.end(), s) - sk.begin());
+      j = std::max<std::size_t>(j, 1) - 1;
+      const bool wrap = j + 1 >= m;
+      const double s1 = wrap ? (ap.line->closed ? len + sk[0] : sk[j]) : sk[j + 1];
+      const double l1 = wrap ? (ap.line->closed ? lfs[n0] : lfs[n0 + j]) : lfs[n0 + j + 1];
+      const double f = s1 > sk[j] ? (s - sk[j]) / (s1 - sk[j]) : 0.0;
+      v.push_back(lfs[n0 + j] + std::clamp(f, 0.0, 1.0) * (l1 - lfs[n0 + j]));
     }
     out.push_back(std::move(v));
   }
