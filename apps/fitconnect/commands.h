@@ -11,6 +11,8 @@ namespace fitconnect::cli {
 using Action = std::function<int()>;
 
 Action add_reconstruct_command(CLI::App& app);
+Action add_sample_command(CLI::App& app);
+Action add_eval_command(CLI::App& app);
 
 /// Exit codes: 0 success, 1 internal failure, 2 bad usage or bad input.
 inline constexpr int kExitOk = 0;

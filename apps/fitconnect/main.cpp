@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
   std::vector<std::pair<CLI::App*, cli::Action>> commands;
   auto add = [&](cli::Action action) { commands.emplace_back(app.get_subcommands({}).back(), std::move(action)); };
   add(cli::add_reconstruct_command(app));
+  add(cli::add_sample_command(app));
+  add(cli::add_eval_command(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
