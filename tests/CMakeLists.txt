@@ -162,3 +162,6 @@ add_test(NAME find_package_consumer
           -P ${CMAKE_CURRENT_SOURCE_DIR}/find_package/run.cmake)
 set_tests_properties(find_package_consumer PROPERTIES PASS_REGULAR_EXPRESSION "consumer ok: fitconnect"
                      TIMEOUT 300)
+fitconnect_add_test(metrics_test metrics_test.cpp)
+fitconnect_add_test(svg_test svg_test.cpp)
+fitconnect_add_test(sample_test sample_test.cpp)

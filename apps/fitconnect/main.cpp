@@ -25,6 +25,8 @@ int main(int argc, char** argv) {
                           std::move(action));
   };
   add(cli::add_reconstruct_command(app));
+  add(cli::add_sample_command(app));
+  add(cli::add_eval_command(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
