@@ -10,6 +10,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libnanoflann-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libcairo2-dev
 )
 
 if [[ "${SKIP_APT:-0}" != 1 ]]; then

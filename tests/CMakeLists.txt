@@ -16,3 +16,9 @@ function(fitconnect_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+
+if(TARGET fitconnect_render)
+  fitconnect_add_test(render_test render_test.cpp)
+  # cairo also decodes the PNGs the tests check pixel by pixel.
+  target_link_libraries(render_test PRIVATE fitconnect_render PkgConfig::CAIRO)
+endif()
