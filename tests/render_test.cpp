@@ -151,8 +151,8 @@ struct RichCase {
     options.size = 400;
     options.caption = "rich.xy";
     options.layers = parse_layers("all");
-    options.truth = {{{{-0.05, -0.05}, {1.05, -0.05}, {1.05, 1.05}, {-0.05, 1.05}}, true},
-                     {{{0, 1.6}, {1, 1.6}}, false}};
+    options.truth = {{{-0.05, -0.05}, {1.05, -0.05}, {1.05, 1.05}, {-0.05, 1.05}}, {{0, 1.6}, {1, 1.6}}};
+    options.truth_closed = {true, false};
   }
 };
 
@@ -333,7 +333,7 @@ struct QuarterArc {
       c.points.push_back(input.back());
     }
     result.curves.push_back(c);
-    options.truth = {{{{-1, -1}, {1, 1}}, false}};  // only widens the frame to [-1, 1]^2
+    options.truth = {{{-1, -1}, {1, 1}}};  // only widens the frame to [-1, 1]^2
   }
 };
 
@@ -377,6 +377,24 @@ TEST(RenderPng, EveryLayerSwitchChangesTheImage) {
   RenderOptions o = rc.options;
   o.coloring = CurveColoring::by_closure;
   EXPECT_FALSE(decode_png(render_to_string(rc.input, rc.result, ImageFormat::png, o)) == all);
+}
+
+TEST(RenderPng, TruthPolylinesCloseOnlyWhenFlagged) {
+  const std::vector<Point> input{{0, 0}, {1, 1}};
+  RenderOptions o;
+  o.layers = parse_layers("truth");
+  o.truth = {{{0, 0}, {1, 0}, {1, 1}, {0, 1}}};
+  // The closing edge x = 0 is dashed: look for ink over a 20 px run of it.
+  auto ink_on_closing_edge = [&](const RenderOptions& opt) {
+    const Image img = decode_png(render_to_string(input, Result{}, ImageFormat::png, opt));
+    const RenderFrame f = render_frame(input, Result{}, opt);
+    int ink = 0;
+    for (int k = 0; k < 20; ++k) ink += img.at(f.to_image({0, 0.4 + k / f.scale})) != kWhite;
+    return ink;
+  };
+  EXPECT_EQ(ink_on_closing_edge(o), 0);
+  o.truth_closed = {true};
+  EXPECT_GT(ink_on_closing_edge(o), 5);
 }
 
 TEST(RenderSvg, IsWellFormedWithThePictureSize) {

@@ -49,12 +49,6 @@ enum class CurveColoring {
   by_closure, ///< closed curves blue, open curves orange
 };
 
-/// A ground-truth polyline (e.g. from `fitconnect sample --truth`).
-struct Polyline {
-  std::vector<Point> points;
-  bool closed = false;  ///< the last point connects back to the first
-};
-
 /// An RGB colour, components in [0, 1].
 struct Rgb {
   double r = 0.0;
@@ -69,7 +63,10 @@ struct RenderOptions {
   double margin = 0.05; ///< blank border on each side, as a fraction of size
   Layers layers;        ///< what to draw
   CurveColoring coloring = CurveColoring::per_curve;  ///< colour of curve edges
-  std::vector<Polyline> truth;  ///< ground truth drawn by layer `truth` (may be empty)
+  /// Ground-truth polylines drawn by layer `truth` (e.g. from `fitconnect sample --truth`).
+  std::vector<std::vector<Point>> truth;
+  /// truth_closed[i]: polyline i is closed (its last point joins its first); missing = open.
+  std::vector<bool> truth_closed;
   std::string caption;  ///< caption text, e.g. the input file name; counts and time are appended
   double fit_arc_extend = 0.25;  ///< fit arcs reach this fraction of their span past the neighbours
 };

@@ -292,11 +292,13 @@ void draw_truth(cairo_t* cr, const Scene& s) {
   cairo_set_dash(cr, dash, 2, 0);
   cairo_set_line_width(cr, 1.5 * s.u);
   set_color(cr, kTruth, 0.9);
-  for (const Polyline& pl : s.options.truth) {
-    if (pl.points.empty()) continue;
-    move_to(cr, s.frame.to_image(pl.points[0]));
-    for (std::size_t i = 1; i < pl.points.size(); ++i) line_to(cr, s.frame.to_image(pl.points[i]));
-    if (pl.closed) cairo_close_path(cr);
+  const auto& truth = s.options.truth;
+  for (std::size_t t = 0; t < truth.size(); ++t) {
+    const std::vector<Point>& pl = truth[t];
+    if (pl.empty()) continue;
+    move_to(cr, s.frame.to_image(pl[0]));
+    for (std::size_t i = 1; i < pl.size(); ++i) line_to(cr, s.frame.to_image(pl[i]));
+    if (t < s.options.truth_closed.size() && s.options.truth_closed[t]) cairo_close_path(cr);
     cairo_stroke(cr);
   }
   cairo_set_dash(cr, nullptr, 0, 0);
@@ -573,8 +575,8 @@ RenderFrame render_frame(std::span<const Point> input, const Result& result,
   for (Point p : input) grow(p);
   for (const Curve& c : result.curves)
     for (Point p : c.points) grow(p);
-  for (const Polyline& pl : options.truth)
-    for (Point p : pl.points) grow(p);
+  for (const std::vector<Point>& pl : options.truth)
+    for (Point p : pl) grow(p);
   if (!(x0 <= x1)) x0 = 0, x1 = 1, y0 = 0, y1 = 1;  // nothing to draw: any frame
   double w = x1 - x0, h = y1 - y0;
   if (w == 0 && h == 0) x0 -= 0.5, x1 += 0.5, y0 -= 0.5, y1 += 0.5, w = h = 1;
