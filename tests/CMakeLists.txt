@@ -17,6 +17,11 @@ function(fitconnect_add_test name)
 endfunction()
 
 
+fitconnect_add_test(neighbors_test neighbors_test.cpp)
+fitconnect_add_test(circle_fit_test circle_fit_test.cpp)
+fitconnect_add_test(hnn_crust_test hnn_crust_test.cpp)
+fitconnect_add_test(curves_test curves_test.cpp)
+
 if(TARGET fitconnect_render)
   fitconnect_add_test(render_test render_test.cpp)
   # cairo also decodes the PNGs the tests check pixel by pixel.
