@@ -151,10 +151,28 @@ std::string caption_text(std::span<const Point> input, const Result& r, const Re
 
 // ---- the drawing ------------------------------------------------------------------------------
 
+struct Scene;
+using Symbol = void (*)(cairo_t*, const Scene&, Point, double);
+
+/// One legend row: a symbol drawn at a point (with a width to use) and its label.
+struct LegendEntry {
+  std::string label;
+  Symbol symbol;
+};
+
+/// Where everything goes: the data frame and the legend box (image coordinates).
+struct Layout {
+  RenderFrame frame;
+  std::vector<LegendEntry> legend;  // empty: no legend
+  Point legend_at;
+  double legend_w = 0.0, legend_h = 0.0;
+};
+
 struct Scene {
   std::span<const Point> input;
   const Result& result;
   const RenderOptions& options;
+  Layout layout;
   RenderFrame frame;
   double u = 1.0;  // line-width unit
 };
@@ -399,16 +417,10 @@ bool has_fits(const Result& r) {
                      [](const Sample& x) { return x.has_fit && x.kind != SampleClass::removed; });
 }
 
-void draw_legend(cairo_t* cr, const Scene& s) {
-  const Layers& L = s.options.layers;
-  const Result& r = s.result;
-  const double u = s.u, fs = font_size(s.options);
-  using Symbol = void (*)(cairo_t*, const Scene&, Point, double);
-  struct Entry {
-    std::string label;
-    Symbol symbol;
-  };
-  std::vector<Entry> entries;
+std::vector<LegendEntry> legend_entries(const Result& r, const RenderOptions& o) {
+  const Layers& L = o.layers;
+  std::vector<LegendEntry> entries;
+  if (!L.legend) return entries;
   if (L.points) {
     entries.push_back({"input sample", [](cairo_t* g, const Scene& sc, Point q, double) {
                          set_color(g, kSample), dot(g, q, 1.7 * sc.u), cairo_fill(g);
@@ -419,7 +431,7 @@ void draw_legend(cairo_t* cr, const Scene& s) {
                          }});
   }
   if (L.curves && !r.curves.empty()) {
-    if (s.options.coloring == CurveColoring::by_closure) {
+    if (o.coloring == CurveColoring::by_closure) {
       entries.push_back({"closed curve", [](cairo_t* g, const Scene& sc, Point q, double w) {
                            cairo_set_line_width(g, 2 * sc.u), set_color(g, kClosed);
                            cairo_move_to(g, q.x - w / 2, q.y), cairo_line_to(g, q.x + w / 2, q.y);
@@ -470,7 +482,7 @@ void draw_legend(cairo_t* cr, const Scene& s) {
                          cairo_set_line_width(g, 1.5 * sc.u), diamond_marker(g, q, 5.5 * sc.u);
                          set_color(g, kCorner), cairo_stroke(g);
                        }});
-  if (L.truth && !s.options.truth.empty())
+  if (L.truth && !o.truth.empty())
     entries.push_back({"ground truth", [](cairo_t* g, const Scene& sc, Point q, double w) {
                          const double dash[] = {6.0 * sc.u, 4.0 * sc.u};
                          cairo_set_dash(g, dash, 2, 0), cairo_set_line_width(g, 1.5 * sc.u);
@@ -478,48 +490,30 @@ void draw_legend(cairo_t* cr, const Scene& s) {
                          cairo_line_to(g, q.x + w / 2, q.y), cairo_stroke(g);
                          cairo_set_dash(g, nullptr, 0, 0);
                        }});
-  if (entries.empty()) return;
+  return entries;
+}
 
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, fs);
-  double text_w = 0;
-  for (const Entry& e : entries) {
-    cairo_text_extents_t ext;
-    cairo_text_extents(cr, e.label.c_str(), &ext);
-    text_w = std::max(text_w, ext.x_advance);
-  }
-  const double pad = 0.5 * fs, row = 1.35 * fs, sym_w = 2.0 * fs;
-  const double w = pad * 3 + sym_w + text_w, h = pad * 2 + row * static_cast<double>(entries.size());
-  // The corner that hides the fewest samples and vertices (top left on a tie).
-  const double gap = 4 * u, bottom = s.frame.height - caption_strip(s.options) - gap - h;
-  const std::array<Point, 4> corners{{{gap, gap}, {s.frame.width - gap - w, gap}, {gap, bottom},
-                                      {s.frame.width - gap - w, bottom}}};
-  std::array<std::size_t, 4> hidden{};
-  auto count = [&](Point p) {
-    const Point q = s.frame.to_image(p);
-    for (std::size_t c = 0; c < 4; ++c)
-      hidden[c] += q.x >= corners[c].x && q.x <= corners[c].x + w && q.y >= corners[c].y &&
-                   q.y <= corners[c].y + h;
-  };
-  for (Point p : s.input) count(p);
-  for (const Curve& c : r.curves)
-    for (std::size_t k = 0; k < c.indices.size(); ++k) count(vertex_position(s.input, r, c, k));
-  const auto best = std::min_element(hidden.begin(), hidden.end()) - hidden.begin();
-  const double x = corners[best].x, y = corners[best].y;
-  cairo_rectangle(cr, x, y, w, h);
+void draw_legend(cairo_t* cr, const Scene& s) {
+  const Layout& lay = s.layout;
+  if (lay.legend.empty()) return;
+  const double fs = font_size(s.options), pad = 0.5 * fs, row = 1.35 * fs, sym_w = 2.0 * fs;
+  const double x = lay.legend_at.x, y = lay.legend_at.y;
+  cairo_rectangle(cr, x, y, lay.legend_w, lay.legend_h);
   set_color(cr, kRenderBackground, 0.85);
   cairo_fill_preserve(cr);
   set_color(cr, {0.75, 0.75, 0.75});
-  cairo_set_line_width(cr, 0.8 * u);
+  cairo_set_line_width(cr, 0.8 * s.u);
   cairo_stroke(cr);
-  for (std::size_t i = 0; i < entries.size(); ++i) {
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, fs);
+  for (std::size_t i = 0; i < lay.legend.size(); ++i) {
     const double cy = y + pad + row * (static_cast<double>(i) + 0.5);
     cairo_save(cr);
-    entries[i].symbol(cr, s, {x + pad + sym_w / 2, cy}, sym_w);
+    lay.legend[i].symbol(cr, s, {x + pad + sym_w / 2, cy}, sym_w);
     cairo_restore(cr);
     set_color(cr, kText);
     cairo_move_to(cr, x + 2 * pad + sym_w, cy + 0.35 * fs);
-    cairo_show_text(cr, entries[i].label.c_str());
+    cairo_show_text(cr, lay.legend[i].label.c_str());
   }
 }
 
@@ -527,9 +521,14 @@ void draw_caption(cairo_t* cr, const Scene& s) {
   const double fs = font_size(s.options);
   cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
   cairo_set_font_size(cr, fs);
+  const std::string text = caption_text(s.input, s.result, s.options);
+  cairo_text_extents_t ext;
+  cairo_text_extents(cr, text.c_str(), &ext);
+  const double room = s.frame.width - 1.0 * fs;
+  if (ext.x_advance > room) cairo_set_font_size(cr, fs * room / ext.x_advance);  // shrink to fit
   set_color(cr, kText);
   cairo_move_to(cr, 0.5 * fs, s.frame.height - 0.6 * fs);
-  cairo_show_text(cr, caption_text(s.input, s.result, s.options).c_str());
+  cairo_show_text(cr, text.c_str());
 }
 
 void draw_scene(cairo_t* cr, const Scene& s) {
@@ -542,8 +541,8 @@ void draw_scene(cairo_t* cr, const Scene& s) {
   if (L.truth) draw_truth(cr, s);
   if (L.noise) draw_noise(cr, s);
   if (L.fits) draw_fits(cr, s);
+  if (L.points) draw_points(cr, s);  // under the curves: dense samples would hide them
   if (L.curves) draw_curves(cr, s);
-  if (L.points) draw_points(cr, s);
   if (L.vertices) draw_vertices(cr, s);
   if (L.features) draw_features(cr, s);
   if (L.legend) draw_legend(cr, s);
@@ -564,9 +563,11 @@ Rgb curve_color(const Result& result, std::size_t curve, CurveColoring coloring)
   return kPalette[curve % kPalette.size()];
 }
 
-RenderFrame render_frame(std::span<const Point> input, const Result& result,
-                         const RenderOptions& options) {
-  validate_options(options);
+namespace {
+
+/// The frame before any room is made for the legend.
+RenderFrame base_frame(std::span<const Point> input, const Result& result,
+                       const RenderOptions& options) {
   double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
   auto grow = [&](Point p) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y)) return;
@@ -597,10 +598,71 @@ RenderFrame render_frame(std::span<const Point> input, const Result& result,
   return f;
 }
 
+/// The frame plus the legend box: in the corner that hides the fewest samples and vertices; when
+/// every corner would hide some, in a strip added below (wide pictures) or to the right (tall
+/// ones) as long as the longer side stays within `size`.
+Layout make_layout(std::span<const Point> input, const Result& result, const RenderOptions& o) {
+  validate_options(o);
+  Layout lay;
+  lay.frame = base_frame(input, result, o);
+  lay.legend = legend_entries(result, o);
+  if (lay.legend.empty()) return lay;
+  // Text extents from a scratch surface: the toy font metrics do not depend on the output format.
+  SurfacePtr scratch(cairo_image_surface_create(CAIRO_FORMAT_RGB24, 1, 1));
+  CairoPtr cr(cairo_create(scratch.get()));
+  const double fs = font_size(o), u = unit(o);
+  cairo_select_font_face(cr.get(), "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr.get(), fs);
+  double text_w = 0;
+  for (const LegendEntry& e : lay.legend) {
+    cairo_text_extents_t ext;
+    cairo_text_extents(cr.get(), e.label.c_str(), &ext);
+    text_w = std::max(text_w, ext.x_advance);
+  }
+  const double pad = 0.5 * fs, row = 1.35 * fs, sym_w = 2.0 * fs;
+  const double w = std::ceil(pad * 3 + sym_w + text_w);
+  const double h = std::ceil(pad * 2 + row * static_cast<double>(lay.legend.size()));
+  lay.legend_w = w, lay.legend_h = h;
+  RenderFrame& f = lay.frame;
+  const double gap = std::round(4 * u), strip = caption_strip(o);
+  const double bottom = f.height - strip - gap - h, right = f.width - gap - w;
+  const std::array<Point, 4> corners{{{gap, gap}, {right, gap}, {gap, bottom}, {right, bottom}}};
+  std::array<std::size_t, 4> hidden{};
+  auto count = [&](Point p) {
+    const Point q = f.to_image(p);
+    for (std::size_t c = 0; c < 4; ++c)
+      hidden[c] += q.x >= corners[c].x - gap && q.x <= corners[c].x + w + gap &&
+                   q.y >= corners[c].y - gap && q.y <= corners[c].y + h + gap;
+  };
+  for (Point p : input) count(p);
+  for (const Curve& c : result.curves)
+    for (std::size_t k = 0; k < c.indices.size(); ++k) count(vertex_position(input, result, c, k));
+  const auto best = std::min_element(hidden.begin(), hidden.end()) - hidden.begin();
+  lay.legend_at = corners[best];
+  if (hidden[best] == 0) return lay;
+  if (f.width >= f.height && f.height + h + gap <= o.size) {
+    f.height += static_cast<int>(h + gap);  // data stays where it was: y0 is unchanged
+    lay.legend_at = {gap, f.height - strip - gap - h};
+  } else if (f.height > f.width && f.width + w + gap <= o.size) {
+    f.width += static_cast<int>(w + gap);
+    lay.legend_at = {f.width - gap - w, gap};
+  }
+  return lay;
+}
+
+}  // namespace
+
+RenderFrame render_frame(std::span<const Point> input, const Result& result,
+                         const RenderOptions& options) {
+  return make_layout(input, result, options).frame;
+}
+
 std::string render_to_string(std::span<const Point> input, const Result& result, ImageFormat format,
                              const RenderOptions& options) {
   validate_result(input, result);
-  Scene scene{input, result, options, render_frame(input, result, options), unit(options)};
+  Layout layout = make_layout(input, result, options);
+  const RenderFrame frame = layout.frame;
+  Scene scene{input, result, options, std::move(layout), frame, unit(options)};
   const double w = scene.frame.width, h = scene.frame.height;
   std::string bytes;
   SurfacePtr surface;
