@@ -11,6 +11,9 @@ namespace fitconnect::cli {
 using Action = std::function<int()>;
 
 Action add_reconstruct_command(CLI::App& app);
+#if FITCONNECT_CLI_RENDER
+Action add_render_command(CLI::App& app);  // cmd_render.cpp: only with FITCONNECT_BUILD_RENDER
+#endif
 
 /// Exit codes: 0 success, 1 internal failure, 2 bad usage or bad input.
 inline constexpr int kExitOk = 0;

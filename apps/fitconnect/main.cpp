@@ -16,6 +16,9 @@ int main(int argc, char** argv) {
   std::vector<std::pair<CLI::App*, cli::Action>> commands;
   auto add = [&](cli::Action action) { commands.emplace_back(app.get_subcommands({}).back(), std::move(action)); };
   add(cli::add_reconstruct_command(app));
+#if FITCONNECT_CLI_RENDER
+  add(cli::add_render_command(app));
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
