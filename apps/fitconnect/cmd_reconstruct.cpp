@@ -8,6 +8,9 @@
 #include "commands.h"
 #include "fitconnect/fitconnect.h"
 #include "fitconnect/io.h"
+#if FITCONNECT_CLI_RENDER
+#include "picture.h"
+#endif
 
 namespace fitconnect::cli {
 namespace {
@@ -22,6 +25,10 @@ struct ReconstructArgs {
   bool quiet = false;
   std::uint64_t max_points = Options{}.max_points;
   unsigned threads = 0;
+  std::string render;  // picture of the result (cairo renderer); empty = none
+#if FITCONNECT_CLI_RENDER
+  PictureArgs picture;
+#endif
 };
 
 /// Curves listed one by one in the summary; beyond this only a count, so a noisy scan with
@@ -64,12 +71,22 @@ int run(const ReconstructArgs& a) {
              : a.output == "-" ? Format::json
                                : format_from_path(a.output);
 
+#if FITCONNECT_CLI_RENDER
+  std::optional<RenderOptions> picture;  // checked before the run, like the output format
+  if (!a.render.empty()) {
+    image_format_from_path(a.render);
+    picture = picture_options(a.picture, std::filesystem::path(a.input).filename().string());
+  }
+#endif
   const std::vector<Point> points = read_points(a.input);
   if (points.size() > options.max_points)
     throw InvalidInput(a.input + ": " + std::to_string(points.size()) +
                        " points, more than --max-points " + std::to_string(options.max_points));
   const Result result = reconstruct(points, options);
 
+#if FITCONNECT_CLI_RENDER
+  if (picture) render(a.render, points, result, *picture);
+#endif
   if (format) {
     write_result(a.output, result, points, *format, WriteOptions{.details = a.details});
     // With -o - stdout carries the data, so the summary goes to stderr.
@@ -81,6 +98,9 @@ int run(const ReconstructArgs& a) {
   } else if (!a.quiet) {
     print_summary(std::cout, result, points.size());
   }
+#if FITCONNECT_CLI_RENDER
+  if (picture && !a.quiet) (a.output == "-" ? std::cerr : std::cout) << "wrote " << a.render << '\n';
+#endif
   return kExitOk;
 }
 
@@ -129,6 +149,14 @@ Action add_reconstruct_command(CLI::App& app) {
   sub->add_option("--threads", args->threads,
                   "Worker threads for the parallel stages; 0 = all cores (default). The result "
                   "does not depend on it.");
+#if FITCONNECT_CLI_RENDER
+  auto* render_opt = sub->add_option(
+      "--render", args->render,
+      "Also draw the result over the input: PNG, SVG or PDF by the extension (see 'fitconnect "
+      "render --help' for the layers). Example: --render out.png --layers points,curves,fits,noise");
+  add_picture_options(sub, args->picture);
+  for (const char* name : {"--layers", "--size", "--color-by"}) sub->get_option(name)->needs(render_opt);
+#endif
   return [args] { return run(*args); };
 }
 

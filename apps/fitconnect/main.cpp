@@ -27,6 +27,9 @@ int main(int argc, char** argv) {
   add(cli::add_reconstruct_command(app));
   add(cli::add_sample_command(app));
   add(cli::add_eval_command(app));
+#if FITCONNECT_CLI_RENDER
+  add(cli::add_render_command(app));
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
