@@ -205,3 +205,6 @@ if(TARGET fitconnect_cli AND TARGET fitconnect_render AND COMMAND fitconnect_cli
   fitconnect_cli_test(cli_render_layers_need_render ARGS reconstruct|${R}/small_circle.xy|--layers|points
     CODE 2 STDERR "--render")
 endif()
+fitconnect_add_test(fitconnect_test fitconnect_test.cpp)
+fitconnect_add_test(fitconnect_data_test fitconnect_data_test.cpp)
+fitconnect_add_test(connect_stages_test connect_stages_test.cpp)

@@ -14,10 +14,9 @@ bool contains(const std::vector<std::uint32_t>& v, std::uint32_t x) {
 }
 
 /// One end of a removed link: put it back into play (§5.5). A CORNER dissolves completely (it
-/// needs both partners); a CURVE or TERMINUS becomes CONFORMING. A corner must keep two CURVE
-/// partners (§4.5 rule 1), so a corner next to a point that stops being CURVE dissolves at once,
-/// rather than waiting for a propagation that may never look at it (it need not be a referrer of
-/// anything in Q). REF leaves such corners until Q reaches them; this keeps G3 after every visit.
+/// needs both partners), demoting its other partner; a CURVE or TERMINUS becomes CONFORMING.
+/// As in REF, a corner whose partner merely stops being CURVE is left until Q reaches it
+/// (§4.5 rule 1); dissolving it eagerly changes results on the paper's data (fish, BUNNY).
 void lost_link(ConnectState& st, std::uint32_t x) {
   const State s = st.state[x];
   if (s == State::corner) {
@@ -32,12 +31,11 @@ void lost_link(ConnectState& st, std::uint32_t x) {
     st.affected.insert(x);
   } else if (s == State::curve || s == State::terminus) {
     st.set_state(x, State::conforming);
-    for (std::uint32_t r : st.links[x])
-      if (r != kNone && st.state[r] == State::corner) lost_link(st, r);
   }
 }
 
-/// F1: the farthest neighbour on side i that has p in its own fit and its slot facing p free.
+}  // namespace
+
 std::uint32_t farthest_consistent_neighbour(const ConnectState& st, std::uint32_t p, int i) {
   const auto& list = st.fit[p].side[i];
   for (std::size_t j = list.size(); j-- > 0;) {
@@ -55,6 +53,8 @@ std::uint32_t farthest_consistent_neighbour(const ConnectState& st, std::uint32_
   }
   return kNone;
 }
+
+namespace {
 
 /// Purge(x, s) (F6): cut every fixed curve point in L_s(x) that is not on x's own chain.
 void purge(ConnectState& st, std::uint32_t x, int s) {
@@ -362,7 +362,9 @@ void check_invariants(const ConnectState& st, const char* where, bool deep) {
       fail("an unlinkable state holds a link");
     if (s == State::conforming && deg > 1) fail("a pending point with two links");
     if (is_pending(s) != st.pending->contains(p)) fail("pending set out of step with the state");
-    if (deep && deg > 0 && !is_consistent(st, p)) fail("Condition 4 (G3) does not hold");
+    // G3 (REF's per-visit assertion), except corner rule 1, which REF repairs lazily (above).
+    if (deep && deg > 0 && s != State::corner && !is_consistent(st, p))
+      fail("Condition 4 (G3) does not hold");
   }
 }
 

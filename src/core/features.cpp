@@ -59,46 +59,60 @@ bool terminus_by_inconsistency(ConnectState& st, std::uint32_t p, std::uint32_t 
   return true;
 }
 
+void attach_open_end(ConnectState& st, std::uint32_t p) {
+  // D1: attach the single non-conforming point on the free side, if unique; else p is the end.
+  const PointFit& f = st.fit[p];
+  const std::uint32_t partner = st.links[p][0] != kNone ? st.links[p][0] : st.links[p][1];
+  int s = f.side_of(partner);
+  if (s < 0) s = st.slot_of(p, partner);
+  std::uint32_t x = kNone;
+  int count = 0;
+  for (std::uint32_t q : f.side[1 - s])
+    if (st.state[q] == State::nonconforming) x = q, ++count;
+  if (count == 1 && st.degree(x) == 0) {
+    st.link(p, st.free_slot(p), x, st.fit[x].side_of(p) == 0 ? 0 : 1);
+    st.set_state(x, State::terminus);
+    st.set_state(p, State::curve);
+    st.affected.insert(p);
+    st.affected.insert(x);
+  } else {
+    st.set_state(p, State::terminus);
+    st.affected.insert(p);
+  }
+}
+
+namespace {
+
+/// D2's partner for a one-sided NONCONFORMING p: the nearest unremoved point y on the non-empty
+/// side, if y is an open end (CONFORMING, one link). Returns kNone otherwise.
+std::uint32_t one_sided_partner(const ConnectState& st, std::uint32_t p, int ne) {
+  for (std::uint32_t q : st.fit[p].side[ne])
+    if (st.state[q] != State::removed)
+      return st.state[q] == State::conforming && st.degree(q) == 1 ? q : kNone;
+  return kNone;
+}
+
+void join_one_sided(ConnectState& st, std::uint32_t p, int ne, std::uint32_t y) {
+  st.link(p, ne, y, st.free_slot(y));
+  st.set_state(y, State::curve);
+  st.set_state(p, State::terminus);
+  st.affected.insert(p);
+  st.affected.insert(y);
+}
+
+}  // namespace
+
 void settle_exhausted(ConnectState& st, std::uint32_t p) {
   const PointFit& f = st.fit[p];
   if (st.state[p] == State::conforming && st.degree(p) == 1) {
-    // D1: an open end. Attach the single non-conforming point on the free side, if unique.
-    const std::uint32_t partner = st.links[p][0] != kNone ? st.links[p][0] : st.links[p][1];
-    int s = f.side_of(partner);
-    if (s < 0) s = st.slot_of(p, partner);
-    std::uint32_t x = kNone;
-    int count = 0;
-    for (std::uint32_t q : f.side[1 - s])
-      if (st.state[q] == State::nonconforming) x = q, ++count;
-    if (count == 1 && st.degree(x) == 0) {
-      st.link(p, st.free_slot(p), x, st.fit[x].side_of(p) == 0 ? 0 : 1);
-      st.set_state(x, State::terminus);
-      st.set_state(p, State::curve);
-      st.affected.insert(p);
-      st.affected.insert(x);
-    } else {
-      st.set_state(p, State::terminus);
-      st.affected.insert(p);
-    }
+    attach_open_end(st, p);  // D1
     return;
   }
   if (st.state[p] == State::nonconforming && (f.side[0].empty() != f.side[1].empty())) {
     // D2: all neighbours on one side; join the nearest unsettled open end there.
     const int ne = f.side[0].empty() ? 1 : 0;
-    std::uint32_t y = kNone;
-    for (std::uint32_t q : f.side[ne])
-      if (st.state[q] != State::removed) {
-        y = q;
-        break;
-      }
-    if (y != kNone && st.state[y] == State::conforming && st.degree(y) == 1 &&
-        st.degree(p) == 0) {
-      st.link(p, ne, y, st.free_slot(y));
-      st.set_state(y, State::curve);
-      st.set_state(p, State::terminus);
-      st.affected.insert(p);
-      st.affected.insert(y);
-    }
+    const std::uint32_t y = one_sided_partner(st, p, ne);
+    if (y != kNone && st.degree(p) == 0) join_one_sided(st, p, ne, y);
     // Otherwise p stays pending (REF); the loop stops once a whole pass changes nothing.
     return;
   }

@@ -1,0 +1,191 @@
+// The FitConnect stages on their own: fit state and Condition 3 (fit_state), the visit order
+// (schedule), link primitives and Condition 4 (connect), segment crossing (features).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <set>
+
+#include "core/connect.h"
+#include "core/features.h"
+#include "core/fit_state.h"
+#include "core/schedule.h"
+#include "fitconnect/errors.h"
+#include "shapes.h"
+
+using namespace fitconnect;
+using namespace fitconnect::detail;
+
+namespace {
+
+std::vector<std::uint32_t> all_but(std::uint32_t p, std::size_t n) {
+  std::vector<std::uint32_t> v;
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (i != p) v.push_back(i);
+  return v;
+}
+
+TEST(FitState, SideListsRunOutwardFromPAlongTheArc) {
+  // Points at angles -30, -20, -10, 0, 10, 20 degrees on the unit circle; p at 0.
+  std::vector<Point> pts;
+  for (int a : {0, -10, 10, -20, 20, -30})
+    pts.push_back({std::cos(a * std::numbers::pi / 180), std::sin(a * std::numbers::pi / 180)});
+  const PointFit f = make_fit(pts, 0, all_but(0, pts.size()));
+  ASSERT_TRUE(f.circle.valid);
+  EXPECT_EQ(f.side[0], (std::vector<std::uint32_t>{1, 3, 5}));  // -10, -20, -30
+  EXPECT_EQ(f.side[1], (std::vector<std::uint32_t>{2, 4}));     // 10, 20
+  EXPECT_TRUE(f.conforming);
+  EXPECT_EQ(f.side_of(3), 0);
+  EXPECT_EQ(f.side_of(4), 1);
+  EXPECT_EQ(f.side_of(0), -1);
+  EXPECT_EQ(f.rank_in(0, 5), 2);
+  EXPECT_EQ(f.size(), 6u);
+}
+
+// Condition 3 on an exact circle equals the angular form 2a + b < 2pi and a + 2b < 2pi
+// (ALGORITHM.md §4.3), with a, b the angular extents of the two sides.
+TEST(FitState, ConditionThreeMatchesItsAngularForm) {
+  for (int a = 5; a < 180; a += 7) {
+    for (int b = 5; b < 180; b += 11) {
+      const double ra = a * std::numbers::pi / 180, rb = b * std::numbers::pi / 180;
+      const std::vector<Point> pts = {{1, 0}, {std::cos(-ra), std::sin(-ra)}, {std::cos(rb), std::sin(rb)}};
+      const PointFit f = make_fit(pts, 0, std::vector<std::uint32_t>{1, 2});
+      const bool expected = 2 * ra + rb < 2 * std::numbers::pi - 1e-9 && ra + 2 * rb < 2 * std::numbers::pi - 1e-9;
+      const bool boundary = std::abs(2 * ra + rb - 2 * std::numbers::pi) < 1e-6 ||
+                            std::abs(ra + 2 * rb - 2 * std::numbers::pi) < 1e-6;
+      if (!boundary) EXPECT_EQ(f.conforming, expected) << "a " << a << " b " << b;
+    }
+  }
+}
+
+TEST(FitState, OneSidedAndCollinearNeighbourhoods) {
+  // Both neighbours on one side: not conforming.
+  const std::vector<Point> arc_pts = {{1, 0}, {std::cos(0.1), std::sin(0.1)}, {std::cos(0.2), std::sin(0.2)}};
+  EXPECT_FALSE(make_fit(arc_pts, 0, std::vector<std::uint32_t>{1, 2}).conforming);
+  // Three collinear points: the middle one conforms, the ends do not (§3.4).
+  const std::vector<Point> line = {{0, 0}, {1, 1}, {2, 2}};
+  const PointFit mid = make_fit(line, 1, std::vector<std::uint32_t>{0, 2});
+  EXPECT_TRUE(mid.circle.is_line);
+  EXPECT_TRUE(mid.conforming);
+  EXPECT_FALSE(make_fit(line, 0, std::vector<std::uint32_t>{1, 2}).conforming);
+  EXPECT_FALSE(make_fit(line, 2, std::vector<std::uint32_t>{1, 0}).conforming);
+}
+
+TEST(IndexSet, LowerBoundAgreesWithStdSet) {
+  std::mt19937_64 rng(3);
+  for (std::size_t n : {1u, 63u, 64u, 65u, 4095u, 4097u, 20000u}) {
+    IndexSet set(n);
+    std::set<std::uint32_t> oracle;
+    for (int step = 0; step < 3000; ++step) {
+      const auto i = static_cast<std::uint32_t>(rng() % n);
+      if (rng() % 3) set.insert(i), oracle.insert(i);
+      else set.erase(i), oracle.erase(i);
+      const auto q = static_cast<std::uint32_t>(rng() % (n + 2));
+      const auto it = oracle.lower_bound(q);
+      EXPECT_EQ(set.lower_bound(q), it == oracle.end() ? kNone : *it);
+      ASSERT_EQ(set.size(), oracle.size());
+      EXPECT_EQ(set.contains(i), oracle.count(i) == 1);
+    }
+  }
+}
+
+TEST(ReferenceSchedule, SuccessorIsFixedBeforeTheVisit) {
+  ReferenceSchedule s(6, 10);
+  EXPECT_EQ(s.next(), 0u);  // pass 1: 0..5
+  EXPECT_EQ(s.passes(), 1u);
+  s.erase(0);
+  EXPECT_EQ(s.next(), 1u);  // successor of 0 was fixed as 1
+  s.erase(1);
+  s.erase(2);  // the fixed successor 2 leaves U during the visit of 1: move on past it
+  EXPECT_EQ(s.next(), 3u);
+  s.insert(1);  // re-enters below the successor (4): waits for the next pass
+  s.erase(3);
+  EXPECT_EQ(s.next(), 4u);
+  EXPECT_EQ(s.next(), 5u);
+  EXPECT_EQ(s.next(), 1u);  // pass 2 starts at the smallest pending index
+  EXPECT_EQ(s.passes(), 2u);
+  s.insert(5);
+  s.erase(1);
+  EXPECT_EQ(s.next(), 4u);
+}
+
+TEST(ReferenceSchedule, PassCapStopsTheLoop) {
+  ReferenceSchedule s(2, 2);
+  EXPECT_EQ(s.next(), 0u);
+  EXPECT_EQ(s.next(), 1u);
+  EXPECT_EQ(s.next(), 0u);
+  EXPECT_EQ(s.next(), 1u);
+  EXPECT_EQ(s.next(), kNone);
+  EXPECT_TRUE(s.cap_hit());
+}
+
+TEST(LinkPrimitives, UnlinkDemotesBothEndsAndKeepsLinksMutual) {
+  const auto pts = test::circle(6);
+  NeighborIndex index(pts);
+  ConnectState st(index, make_schedule(Schedule::reference, pts.size(), 10));
+  // A path 0-1-2 with 1 CURVE, 0 and 2 TERMINUS.
+  st.link(0, 0, 1, 0);
+  st.link(1, 1, 2, 0);
+  st.set_state(1, State::curve);
+  st.set_state(0, State::terminus);
+  st.set_state(2, State::terminus);
+  EXPECT_FALSE(st.pending->contains(1));
+  unlink_one(st, 1, 1);
+  EXPECT_EQ(st.links[1][1], kNone);
+  EXPECT_EQ(st.links[2][0], kNone);
+  EXPECT_EQ(st.state[1], State::conforming);
+  EXPECT_EQ(st.state[2], State::conforming);
+  EXPECT_TRUE(st.pending->contains(1));
+  EXPECT_TRUE(st.affected.count(1));
+  EXPECT_FALSE(st.affected.count(2));  // REF: former partners are not enqueued (§5.5)
+  unlink_all(st, 0);
+  EXPECT_EQ(st.degree(0), 0);
+  EXPECT_EQ(st.degree(1), 0);
+  EXPECT_EQ(st.state[0], State::conforming);
+  EXPECT_THROW(st.link(3, 0, 3, 1), InternalError);
+}
+
+TEST(LinkPrimitives, ACornerLosingALinkDissolves) {
+  const auto pts = test::circle(6);
+  NeighborIndex index(pts);
+  ConnectState st(index, make_schedule(Schedule::reference, pts.size(), 10));
+  st.link(1, 0, 0, 0);
+  st.link(1, 1, 2, 0);
+  st.set_state(1, State::corner);
+  st.set_state(0, State::curve);
+  st.set_state(2, State::curve);
+  st.link(0, 1, 5, 0);
+  st.link(2, 1, 3, 0);
+  st.set_state(5, State::terminus);
+  st.set_state(3, State::terminus);
+  unlink_one(st, 0, 1);  // 0 loses its outer link; 0 becomes CONFORMING
+  EXPECT_EQ(st.state[0], State::conforming);
+  unlink_one(st, 2, 0);  // the corner loses a partner: it dissolves and frees its other link
+  EXPECT_EQ(st.state[1], State::nonconforming);
+  EXPECT_EQ(st.degree(1), 0);
+  EXPECT_EQ(st.degree(0), 0);
+  EXPECT_NO_THROW(check_links(st.links, "test"));
+}
+
+TEST(ChainWalk, StopsWhenLeavingTheSideList) {
+  const auto pts = test::circle(8);
+  NeighborIndex index(pts);
+  ConnectState st(index, make_schedule(Schedule::reference, pts.size(), 10));
+  for (std::uint32_t i = 0; i + 1 < 6; ++i) st.link(i, 1, i + 1, 0);
+  const std::vector<std::uint32_t> side = {1, 2, 3};
+  EXPECT_EQ(chain(st, 0, 1, side), (std::vector<std::uint32_t>{1, 2, 3}));
+  EXPECT_EQ(chain(st, 0, 1, std::vector<std::uint32_t>{1, 3}), (std::vector<std::uint32_t>{1}));
+  EXPECT_TRUE(chain(st, 0, 0, side).empty());
+}
+
+TEST(Segments, IntersectionIsAClosedSegmentTest) {
+  EXPECT_TRUE(segments_intersect({0, 0}, {2, 2}, {0, 2}, {2, 0}));    // proper crossing
+  EXPECT_TRUE(segments_intersect({0, 0}, {2, 0}, {1, 0}, {1, 5}));    // touching counts
+  EXPECT_FALSE(segments_intersect({0, 0}, {2, 0}, {0, 1}, {2, 1}));   // parallel, apart (REF-BUG fixed)
+  EXPECT_TRUE(segments_intersect({0, 0}, {2, 0}, {1, 0}, {3, 0}));    // collinear overlap
+  EXPECT_FALSE(segments_intersect({0, 0}, {1, 0}, {2, 0}, {3, 0}));   // collinear, disjoint
+  EXPECT_FALSE(segments_intersect({0, 0}, {1, 1}, {2, 0}, {3, -5}));  // apart
+}
+
+}  // namespace

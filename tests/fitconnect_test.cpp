@@ -1,0 +1,245 @@
+// FitConnect on point sets built in code: agreement with HNN-Crust on clean samples, noisy closed
+// curves, open arcs, order dependence, and the guarantees on random and adversarial inputs.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <set>
+#include <utility>
+
+#include "fitconnect/fitconnect.h"
+#include "manifold_check.h"
+#include "shapes.h"
+
+using namespace fitconnect;
+using namespace fitconnect::test;
+
+namespace {
+
+using Edge = std::pair<std::uint32_t, std::uint32_t>;
+
+/// The undirected edge set of a result, in input indices.
+std::set<Edge> edges(const Result& r) {
+  std::set<Edge> out;
+  for (const Curve& c : r.curves) {
+    const std::size_t m = c.indices.size();
+    for (std::size_t k = 0; k + (c.closed ? 0 : 1) < m; ++k) {
+      const std::uint32_t a = c.indices[k], b = c.indices[(k + 1) % m];
+      out.insert({std::min(a, b), std::max(a, b)});
+    }
+  }
+  return out;
+}
+
+Result run(const std::vector<Point>& pts, Method m = Method::fitconnect) {
+  Options o;
+  o.method = m;
+  return reconstruct(pts, o);
+}
+
+TEST(FitConnect, CleanDenseCurvesGiveTheSameCurvesAsHnnCrust) {
+  const std::vector<std::vector<Point>> cases = {
+      shuffled(circle(500, 1.0), 1),
+      shuffled(ellipse(600, 3.0, 1.0, {10, -4}), 2),
+      shuffled(concat(circle(300, 1.0), circle(200, 0.5, {3.0, 0.5})), 3),
+  };
+  for (const auto& pts : cases) {
+    const Result fc = run(pts), hnn = run(pts, Method::hnn_crust);
+    EXPECT_EQ(check_manifold(fc, pts.size()), "");
+    EXPECT_EQ(fc.curves.size(), hnn.curves.size());
+    EXPECT_EQ(edges(fc), edges(hnn));
+    for (const Curve& c : fc.curves) EXPECT_TRUE(c.closed);
+  }
+}
+
+TEST(FitConnect, NoisyCircleStaysOneClosedCurve) {
+  for (double delta : {0.1, 0.25, 0.5}) {
+    for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+      auto pts = circle(100, 1.0);
+      add_noise(pts, delta, seed);
+      pts = shuffled(pts, seed + 100);
+      const Result r = run(pts);
+      ASSERT_EQ(check_manifold(r, pts.size()), "");
+      ASSERT_EQ(r.curves.size(), 1u) << "delta " << delta << " seed " << seed;
+      EXPECT_TRUE(r.curves[0].closed) << "delta " << delta << " seed " << seed;
+      EXPECT_GE(r.curves[0].indices.size(), 6u);
+    }
+  }
+}
+
+TEST(FitConnect, OpenQuarterArcStaysOpenWithBothEndsFound) {
+  const std::size_t n = 60;
+  const auto arc_points = arc(n, 1.0, 0.0, std::numbers::pi / 2);
+  const auto order = shuffle_order(n, 7);
+  std::vector<Point> pts(n);
+  for (std::size_t i = 0; i < n; ++i) pts[i] = arc_points[order[i]];
+  const Result r = run(pts);
+  ASSERT_EQ(check_manifold(r, n), "");
+  ASSERT_EQ(r.curves.size(), 1u);
+  const Curve& c = r.curves[0];
+  EXPECT_FALSE(c.closed);
+  // The ends are within two sample spacings of the arc's true ends (0 and 90 degrees).
+  auto angle = [&](std::uint32_t i) { return std::atan2(pts[i].y, pts[i].x); };
+  const double a0 = angle(c.indices.front()), a1 = angle(c.indices.back());
+  const double spacing = (std::numbers::pi / 2) / static_cast<double>(n - 1);
+  EXPECT_LT(std::min(a0, a1), 2.5 * spacing);
+  EXPECT_GT(std::max(a0, a1), std::numbers::pi / 2 - 2.5 * spacing);
+  EXPECT_EQ(r.samples[c.indices.front()].kind, SampleClass::terminus);
+  EXPECT_EQ(r.samples[c.indices.back()].kind, SampleClass::terminus);
+}
+
+TEST(FitConnect, CleanInputGivesTheSameCurvesInAnyOrder) {
+  const auto base = concat(circle(400, 1.0), ellipse(300, 2.0, 0.7, {5, 0}));
+  const auto reference = edges(run(base));
+  for (std::uint64_t seed : {1, 2, 3}) {
+    const auto order = shuffle_order(base.size(), seed);
+    std::vector<Point> pts(base.size());
+    for (std::size_t i = 0; i < base.size(); ++i) pts[i] = base[order[i]];
+    std::set<Edge> mapped;
+    for (auto [a, b] : edges(run(pts))) {
+      const auto oa = static_cast<std::uint32_t>(order[a]), ob = static_cast<std::uint32_t>(order[b]);
+      mapped.insert({std::min(oa, ob), std::max(oa, ob)});
+    }
+    EXPECT_EQ(mapped, reference) << "seed " << seed;
+  }
+}
+
+// FitConnect's visit order is the index order (ALGORITHM.md §7.4), so on noisy input a
+// permutation can change which redundant samples go; it must not change the topology, and the
+// number of output vertices stays close.
+TEST(FitConnect, NoisyInputOrderChangesOnlyWhichSamplesAreKept) {
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    auto pts = circle(200, 1.0);
+    add_noise(pts, 0.1, seed);
+    const Result sorted_result = run(pts);
+    const Result shuffled_result = run(shuffled(pts, seed));
+    ASSERT_EQ(sorted_result.curves.size(), 1u);
+    ASSERT_EQ(shuffled_result.curves.size(), 1u);
+    EXPECT_TRUE(sorted_result.curves[0].closed && shuffled_result.curves[0].closed);
+    const double a = static_cast<double>(sorted_result.curves[0].indices.size());
+    const double b = static_cast<double>(shuffled_result.curves[0].indices.size());
+    EXPECT_NEAR(a, b, 0.15 * std::max(a, b)) << "seed " << seed;
+  }
+}
+
+TEST(FitConnect, SameInputGivesByteIdenticalResults) {
+  auto pts = circle(300, 1.0);
+  add_noise(pts, 0.2, 5);
+  const Result a = run(pts), b = run(pts);
+  ASSERT_EQ(a.curves.size(), b.curves.size());
+  for (std::size_t c = 0; c < a.curves.size(); ++c) {
+    EXPECT_EQ(a.curves[c].indices, b.curves[c].indices);
+    EXPECT_EQ(a.curves[c].points, b.curves[c].points);
+  }
+  EXPECT_EQ(a.stats.visits, b.stats.visits);
+  EXPECT_EQ(a.stats.operations, b.stats.operations);
+}
+
+TEST(FitConnect, ResultCarriesFitsClassesAndCounters) {
+  auto pts = circle(120, 2.0, {5, 5});
+  add_noise(pts, 0.05, 3);
+  const Result r = run(pts);
+  ASSERT_EQ(r.curves.size(), 1u);
+  EXPECT_EQ(r.stats.method, "fitconnect");
+  EXPECT_GT(r.stats.passes, 0u);
+  EXPECT_GE(r.stats.visits, pts.size());
+  EXPECT_GE(r.stats.fits, pts.size());
+  EXPECT_GE(r.stats.operations, 3 * pts.size());
+  for (std::uint32_t i : r.curves[0].indices) {
+    const Sample& s = r.samples[i];
+    ASSERT_TRUE(s.has_fit);
+    ASSERT_FALSE(s.fit_is_line);
+    // The vertex lies on its own fit to within the fit's noise extent (e(p) includes p).
+    const double own = std::abs(std::hypot(pts[i].x - s.fit_center.x, pts[i].y - s.fit_center.y) -
+                                s.fit_radius);
+    EXPECT_LE(own, s.noise + 1e-12);
+    EXPECT_GE(s.noise, s.rms_residual);
+    EXPECT_NEAR(std::hypot(s.normal.x, s.normal.y), 1.0, 1e-9);
+  }
+  // On clean samples every fit is the true circle (centre (5, 5), radius 2), noise extent 0.
+  const Result clean = run(circle(120, 2.0, {5, 5}));
+  ASSERT_EQ(clean.curves.size(), 1u);
+  for (const Sample& s : clean.samples) {
+    ASSERT_TRUE(s.has_fit);
+    EXPECT_NEAR(s.fit_radius, 2.0, 1e-9);
+    EXPECT_NEAR(s.fit_center.x, 5.0, 1e-9);
+    EXPECT_NEAR(s.fit_center.y, 5.0, 1e-9);
+    EXPECT_LT(s.noise, 1e-9);
+  }
+  EXPECT_GT(r.curves[0].noise.max, 0.0);
+  EXPECT_LE(r.curves[0].noise.mean, r.curves[0].noise.max);
+}
+
+TEST(FitConnect, ClosedCurvesWindCounterClockwise) {
+  const Result r = run(shuffled(ellipse(200, 2.0, 1.0), 9));
+  ASSERT_EQ(r.curves.size(), 1u);
+  double area = 0;
+  const auto& p = r.curves[0].points;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Point a = p[i], b = p[(i + 1) % p.size()];
+    area += a.x * b.y - a.y * b.x;
+  }
+  EXPECT_GT(area, 0.0);
+}
+
+TEST(FitConnect, TinyInputs) {
+  EXPECT_TRUE(run({}).curves.empty());
+  const Result one = run({{1, 2}});
+  EXPECT_TRUE(one.curves.empty());
+  EXPECT_EQ(one.samples[0].kind, SampleClass::removed);
+  const Result two = run({{0, 0}, {1, 0}});
+  ASSERT_EQ(two.curves.size(), 1u);
+  EXPECT_FALSE(two.curves[0].closed);
+  EXPECT_EQ(check_manifold(two, 2), "");
+  const Result same = run({{1, 1}, {1, 1}, {1, 1}, {1, 1}});
+  EXPECT_TRUE(same.curves.empty());
+  EXPECT_EQ(same.stats.duplicates, 3u);
+  const Result three = run({{0, 0}, {1, 0}, {0.5, 0.8}});
+  EXPECT_EQ(check_manifold(three, 3), "");
+}
+
+TEST(FitConnect, RejectsNonFiniteCoordinates) {
+  EXPECT_THROW(run({{0, 0}, {NAN, 1}, {1, 1}}), InvalidInput);
+  EXPECT_THROW(run({{0, 0}, {INFINITY, 1}, {1, 1}}), InvalidInput);
+  Options o;
+  o.max_points = 2;
+  EXPECT_THROW(reconstruct(std::vector<Point>{{0, 0}, {1, 1}, {2, 0}}, o), InvalidInput);
+}
+
+/// Seeded adversarial point sets: uniform, clustered, collinear, grid, duplicated, mixed.
+std::vector<Point> adversarial(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  const std::size_t n = 3 + rng() % 298;
+  std::vector<Point> p;
+  const int kind = static_cast<int>(seed % 6);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double u = uniform01(rng), v = uniform01(rng);
+    switch (kind) {
+      case 0: p.push_back({u, v}); break;
+      case 1: {  // a few tight clusters
+        const double cx = static_cast<double>(rng() % 4), cy = static_cast<double>(rng() % 3);
+        p.push_back({cx + 0.01 * u, cy + 0.01 * v});
+        break;
+      }
+      case 2: p.push_back({u, 2 * u + 1}); break;  // collinear
+      case 3: p.push_back({std::floor(u * 12), std::floor(v * 12)}); break;  // grid with repeats
+      case 4: p.push_back(i % 3 == 0 && i > 0 ? p[i - 1] : Point{std::cos(7 * u), std::sin(7 * u)});
+        break;
+      default: p.push_back({u < 0.5 ? u * 1e-9 : u * 1e6, v}); break;  // mixed magnitudes
+    }
+  }
+  return p;
+}
+
+TEST(FitConnect, RandomAndAdversarialInputsKeepTheGuarantees) {
+  for (std::uint64_t seed = 0; seed < 1000; ++seed) {
+    const auto pts = adversarial(seed);
+    Result r;
+    ASSERT_NO_THROW(r = run(pts)) << "seed " << seed;
+    ASSERT_EQ(check_manifold(r, pts.size()), "") << "seed " << seed;
+    ASSERT_FALSE(r.stats.pass_cap_hit) << "seed " << seed;
+  }
+}
+
+}  // namespace
