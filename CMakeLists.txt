@@ -13,6 +13,24 @@ option(FITCONNECT_BUILD_TESTS "Build the tests" ON)
 option(FITCONNECT_BUILD_CLI "Build the fitconnect command-line tool" ON)
 option(FITCONNECT_BUILD_BENCH "Build the benchmarks" ON)
 option(FITCONNECT_BUILD_RENDER "Build the cairo renderer" ON)
+# The Python module is on by default when pybind11 and an interpreter with headers and NumPy are
+# found. Pick the interpreter with -DPython3_EXECUTABLE=/path/to/python3 (scripts/setup.sh passes
+# Debian's /usr/bin/python3, since the first python3 on PATH may lack NumPy).
+find_package(Python3 3.8 COMPONENTS Interpreter Development.Module QUIET)
+set(_fitconnect_python_default OFF)
+if(Python3_FOUND)
+  find_package(pybind11 2.6 CONFIG QUIET)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import numpy"
+                  RESULT_VARIABLE _fitconnect_numpy_missing OUTPUT_QUIET ERROR_QUIET)
+  if(pybind11_FOUND AND NOT _fitconnect_numpy_missing)
+    set(_fitconnect_python_default ON)
+  endif()
+endif()
+option(FITCONNECT_BUILD_PYTHON "Build the Python module fitconnect (pybind11)" ${_fitconnect_python_default})
+if(NOT FITCONNECT_BUILD_PYTHON)
+  message(STATUS "fitconnect: Python module off (needs pybind11, Python 3 headers and NumPy; "
+                 "interpreter: ${Python3_EXECUTABLE}; choose one with -DPython3_EXECUTABLE=...)")
+endif()
 set(FITCONNECT_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Shared test data (tests that need it skip when it is absent)")
 
@@ -55,6 +73,9 @@ endif()
 if(FITCONNECT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(FITCONNECT_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 if(FITCONNECT_BUILD_BENCH)
   add_subdirectory(bench)

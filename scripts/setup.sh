@@ -3,6 +3,8 @@
 # build/. Idempotent; run as root (or with sudo available) on Debian 12.
 #   scripts/setup.sh            install + build
 #   SKIP_APT=1 scripts/setup.sh build only
+#   PYTHON=/path/to/python3 scripts/setup.sh   build the Python module for another interpreter
+#                                             (default: Debian's /usr/bin/python3, which has NumPy)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -10,6 +12,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libnanoflann-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
 )
 
 if [[ "${SKIP_APT:-0}" != 1 ]]; then
@@ -29,6 +32,7 @@ if [[ "${SKIP_APT:-0}" != 1 ]]; then
 fi
 
 JOBS=${JOBS:-$(nproc)}
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
+PYTHON=${PYTHON:-/usr/bin/python3}
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release "-DPython3_EXECUTABLE=$PYTHON"
 cmake --build build -j "$JOBS"
 echo "setup: built build/fitconnect"

@@ -1,0 +1,47 @@
+# The Python module: fitconnect._core (pybind11) plus the pure-Python package around it, assembled
+# in ${PROJECT_BINARY_DIR}/python/fitconnect so that PYTHONPATH=build/python makes
+# `import fitconnect` work without installing anything.
+find_package(Python3 3.8 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 2.6 CONFIG REQUIRED)
+
+set(FITCONNECT_PYTHON_DIR ${PROJECT_BINARY_DIR}/python)
+set(_package_dir ${FITCONNECT_PYTHON_DIR}/fitconnect)
+
+pybind11_add_module(fitconnect_python MODULE src/module.cpp)
+# $<1:...> keeps multi-config generators from appending a per-configuration subfolder.
+set_target_properties(fitconnect_python PROPERTIES OUTPUT_NAME _core
+                      LIBRARY_OUTPUT_DIRECTORY $<1:${_package_dir}>)
+target_link_libraries(fitconnect_python PRIVATE fitconnect fitconnect_warnings)
+
+# The pure-Python files are copied at build time, so an edit shows up after the next build.
+set(_python_files __init__.py __init__.pyi _core.pyi py.typed)
+set(_copied)
+foreach(file IN LISTS _python_files)
+  add_custom_command(OUTPUT ${_package_dir}/${file}
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/fitconnect/${file}
+            ${_package_dir}/${file}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fitconnect/${file}
+    COMMENT "Copying fitconnect/${file}")
+  list(APPEND _copied ${_package_dir}/${file})
+endforeach()
+add_custom_target(fitconnect_python_files ALL DEPENDS ${_copied})
+add_dependencies(fitconnect_python fitconnect_python_files)
+
+if(FITCONNECT_BUILD_TESTS)
+  # One ctest entry per pytest file. Any non-zero pytest exit fails the entry, including 5 ("no
+  # tests collected"); tests/conftest.py also fails a run in which every test was skipped.
+  set(_test_files test_reconstruct.py test_errors.py test_package.py test_example.py)
+  set(_env PYTHONPATH=${FITCONNECT_PYTHON_DIR} PYTHONDONTWRITEBYTECODE=1 MPLBACKEND=Agg
+      FITCONNECT_EXAMPLES_DIR=${PROJECT_SOURCE_DIR}/examples/python)
+  if(TARGET fitconnect_cli)
+    list(APPEND _env FITCONNECT_CLI=$<TARGET_FILE:fitconnect_cli>)
+  endif()
+  foreach(file IN LISTS _test_files)
+    get_filename_component(name ${file} NAME_WE)
+    add_test(NAME python.${name}
+      COMMAND ${Python3_EXECUTABLE} -m pytest -q -ra -p no:cacheprovider
+              ${CMAKE_CURRENT_SOURCE_DIR}/tests/${file}
+      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(python.${name} PROPERTIES ENVIRONMENT "${_env}")
+  endforeach()
+endif()

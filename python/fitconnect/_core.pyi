@@ -1,0 +1,73 @@
+"""Type stubs of the compiled module fitconnect._core (use the fitconnect package instead)."""
+
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+SAMPLE_CLASS_NAMES: tuple[str, ...]
+
+class Curve:
+    """One reconstructed curve: an ordered path (open) or cycle (closed) through input samples."""
+
+    @property
+    def closed(self) -> bool:
+        """True for a closed curve (a cycle; the first index is not repeated at the end)."""
+    @property
+    def indices(self) -> npt.NDArray[np.uint32]:
+        """Input indices of the vertices in curve order, shape (M,), read-only."""
+    @property
+    def points(self) -> npt.NDArray[np.float64]:
+        """Output positions of the vertices, shape (M, 2), read-only."""
+    @property
+    def noise(self) -> dict[str, float]:
+        """Noise of the fits along the curve: 'max', 'mean' and 'rms'."""
+    def __len__(self) -> int:
+        """The number of vertices."""
+
+class Result:
+    """The output of reconstruct(): curves, per-sample arrays and run statistics."""
+
+    @property
+    def curves(self) -> list[Curve]:
+        """Every curve found, closed and open."""
+    @property
+    def removed(self) -> npt.NDArray[np.uint32]:
+        """Input indices on no curve, ascending."""
+    @property
+    def sample_class(self) -> npt.NDArray[np.uint8]:
+        """fitconnect.SampleClass value of each sample, shape (N,)."""
+    @property
+    def noise(self) -> npt.NDArray[np.float64]:
+        """Noise extent of each sample's fit, shape (N,); NaN without a fit."""
+    @property
+    def fit_center(self) -> npt.NDArray[np.float64]:
+        """Centre of each sample's circle fit, shape (N, 2); NaN without a fit."""
+    @property
+    def fit_radius(self) -> npt.NDArray[np.float64]:
+        """Radius of each sample's circle fit, shape (N,); 0 for a line, NaN without a fit."""
+    @property
+    def fit_is_line(self) -> npt.NDArray[np.bool_]:
+        """True where the fit is a straight line, shape (N,)."""
+    @property
+    def has_fit(self) -> npt.NDArray[np.bool_]:
+        """True where the sample has a fit, shape (N,)."""
+    @property
+    def positions(self) -> npt.NDArray[np.float64]:
+        """Output position of each sample, shape (N, 2)."""
+    @property
+    def curve_index(self) -> npt.NDArray[np.int64]:
+        """Index into curves of each sample's curve, -1 if none, shape (N,)."""
+    @property
+    def duplicate_of(self) -> npt.NDArray[np.int64]:
+        """Sample an exact duplicate was merged into, -1 otherwise, shape (N,)."""
+    @property
+    def stats(self) -> dict[str, Any]:
+        """Counters of the run: method, seconds, passes, visits, fits, operations, ..."""
+    @property
+    def input_points(self) -> npt.NDArray[np.float64]:
+        """The points the result was computed from, shape (N, 2), read-only."""
+
+def reconstruct(points: npt.NDArray[np.float64], method: str, denoise: bool) -> Result:
+    """Unchecked core call: points must be C-contiguous float64 of shape (N, 2)."""

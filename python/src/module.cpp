@@ -1,0 +1,313 @@
+// fitconnect._core: the pybind11 binding of the public C++ API. Deliberately thin: it takes an
+// (N, 2) C-contiguous float64 array without copying, releases the GIL while reconstructing, maps
+// the C++ exceptions onto Python's, and hands results back as read-only NumPy arrays. Input
+// checking with friendly messages lives in the pure-Python layer (fitconnect/__init__.py).
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <span>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "fitconnect/fitconnect.h"
+
+namespace py = pybind11;
+
+namespace fitconnect::python {
+namespace {
+
+// The (N, 2) float64 buffer is read as N Points in place: that needs Point to be exactly two
+// packed doubles.
+static_assert(std::is_standard_layout_v<Point> && sizeof(Point) == 2 * sizeof(double) &&
+              alignof(Point) == alignof(double) && offsetof(Point, y) == sizeof(double));
+
+/// Exactly a C-contiguous float64 array; with noconvert() pybind11 refuses anything else instead
+/// of silently copying, so the Python layer decides when a conversion happens.
+using PointArray = py::array_t<double, py::array::c_style>;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// A reconstruction together with the array it was computed from (write() draws it in SVG) and
+/// the per-sample arrays, built on first access.
+struct PyResult {
+  Result result;
+  py::array input;  // read-only view of the caller's array: no copy
+  std::optional<py::list> curves;
+  std::optional<py::array> sample_class, noise, fit_center, fit_radius, positions, curve_index,
+      has_fit, fit_is_line, duplicate_of, removed;
+};
+
+/// Marks an array read-only: results are immutable, and views into them must stay so.
+py::array read_only(py::array a) {
+  a.attr("setflags")(py::arg("write") = false);
+  return a;
+}
+
+/// A read-only (rows, 2) float64 view of Points owned by `owner` (kept alive as the array's base).
+py::array point_view(const std::vector<Point>& points, py::handle owner) {
+  const auto rows = static_cast<py::ssize_t>(points.size());
+  return read_only(py::array_t<double>({rows, py::ssize_t{2}},
+                                       {py::ssize_t{sizeof(Point)}, py::ssize_t{sizeof(double)}},
+                                       reinterpret_cast<const double*>(points.data()), owner));
+}
+
+/// Builds a fresh 1-D array of `n` values `f(sample)` and caches it.
+template <class T, class F>
+py::array per_sample(PyResult& r, std::optional<py::array>& cache, F f) {
+  if (!cache) {
+    py::array_t<T> a(static_cast<py::ssize_t>(r.result.samples.size()));
+    auto out = a.template mutable_unchecked<1>();
+    for (std::size_t i = 0; i < r.result.samples.size(); ++i)
+      out(static_cast<py::ssize_t>(i)) = f(r.result.samples[i]);
+    cache = read_only(a);
+  }
+  return *cache;
+}
+
+PyResult run_reconstruct(const PointArray& points, const std::string& method, bool denoise) {
+  if (points.ndim() != 2 || points.shape(1) != 2)
+    throw InvalidInput("points must have shape (N, 2)");
+  Options options;
+  options.method = parse_method(method);
+  options.denoise = denoise;
+  const std::span<const Point> input(reinterpret_cast<const Point*>(points.data()),
+                                     static_cast<std::size_t>(points.shape(0)));
+  PyResult out;
+  {
+    // The library never touches Python objects, so other Python threads may run meanwhile.
+    py::gil_scoped_release release;
+    out.result = reconstruct(input, options);
+  }
+  out.input = read_only(points.attr("view")());
+  return out;
+}
+
+py::dict stats_dict(const Stats& s) {
+  py::dict d;
+  d["method"] = s.method;
+  d["seconds"] = s.seconds;
+  d["passes"] = s.passes;
+  d["visits"] = s.visits;
+  d["fits"] = s.fits;
+  d["operations"] = s.operations;
+  d["pass_cap_hit"] = s.pass_cap_hit;
+  d["duplicates"] = s.duplicates;
+  d["threads"] = s.threads;
+  return d;
+}
+
+void translate_exceptions() {
+  // Registered last, so tried first; anything else falls through to pybind11's defaults.
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InvalidInput& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const IoError& e) {
+      PyErr_SetString(PyExc_OSError, e.what());
+    } catch (const InternalError& e) {
+      PyErr_SetString(PyExc_RuntimeError,
+                      (std::string("fitconnect internal error (a bug, please report it): ") +
+                       e.what()).c_str());
+    }
+  });
+}
+
+}  // namespace
+
+void bind(py::module_& m) {
+  m.doc() = "The compiled core of fitconnect. Use the fitconnect package, which checks its input.";
+  m.attr("__version__") = version();
+  py::tuple names(4);
+  for (std::uint8_t k = 0; k < 4; ++k) names[k] = to_string(static_cast<SampleClass>(k));
+  m.attr("SAMPLE_CLASS_NAMES") = names;
+  translate_exceptions();
+
+  py::class_<Curve>(m, "Curve", "One reconstructed curve: an ordered path (open) or cycle (closed) "
+                                "through input samples. Its arrays are read-only views.")
+      .def_readonly("closed", &Curve::closed,
+                    "True for a closed curve (a cycle; the first index is not repeated at the end).")
+      .def_property_readonly(
+          "indices",
+          [](py::object self) {
+            const auto& c = self.cast<const Curve&>();
+            return read_only(py::array_t<std::uint32_t>(static_cast<py::ssize_t>(c.indices.size()),
+                                                        c.indices.data(), self));
+          },
+          "Input indices of the curve's vertices in curve order, numpy.uint32 array of shape (M,).")
+      .def_property_readonly(
+          "points",
+          [](py::object self) { return point_view(self.cast<const Curve&>().points, self); },
+          "Output positions of the vertices (denoised unless denoise=False), float64 (M, 2).")
+      .def_property_readonly(
+          "noise",
+          [](const Curve& c) {
+            py::dict d;
+            d["max"] = c.noise.max;
+            d["mean"] = c.noise.mean;
+            d["rms"] = c.noise.rms;
+            return d;
+          },
+          "Noise of the fits along the curve: dict with 'max', 'mean' and 'rms' distances.")
+      .def("__len__", [](const Curve& c) { return c.indices.size(); },
+           "The number of vertices.")
+      .def("__repr__", [](const Curve& c) {
+        return "<fitconnect.Curve " + std::string(c.closed ? "closed" : "open") + ", " +
+               std::to_string(c.indices.size()) + " vertices>";
+      });
+
+  py::class_<PyResult>(m, "Result",
+                       "The output of reconstruct(): curves, per-sample arrays (one entry per "
+                       "input point, in input order) and run statistics. Arrays are read-only.")
+      .def_property_readonly(
+          "curves",
+          [](py::object self) {
+            auto& r = self.cast<PyResult&>();
+            if (!r.curves) {
+              py::list list;
+              for (const Curve& c : r.result.curves)
+                list.append(py::cast(&c, py::return_value_policy::reference_internal, self));
+              r.curves = list;
+            }
+            return py::list(*r.curves);  // a new list: the caller may sort or pop it freely
+          },
+          "Every curve found, closed and open: a list of Curve.")
+      .def_property_readonly(
+          "removed",
+          [](PyResult& r) {
+            if (!r.removed) {
+              const auto removed = r.result.removed();
+              r.removed = read_only(py::array_t<std::uint32_t>(
+                  static_cast<py::ssize_t>(removed.size()), removed.data()));
+            }
+            return *r.removed;
+          },
+          "Input indices on no curve (outliers, redundant noisy samples, duplicates), ascending, "
+          "numpy.uint32 array.")
+      .def_property_readonly(
+          "sample_class",
+          [](PyResult& r) {
+            return per_sample<std::uint8_t>(r, r.sample_class, [](const Sample& s) {
+              return static_cast<std::uint8_t>(s.kind);
+            });
+          },
+          "What became of each sample, numpy.uint8 array of shape (N,) holding fitconnect."
+          "SampleClass values: 0 curve, 1 terminus, 2 corner, 3 removed.")
+      .def_property_readonly(
+          "noise",
+          [](PyResult& r) {
+            return per_sample<double>(r, r.noise, [](const Sample& s) {
+              return s.has_fit ? s.noise : kNaN;
+            });
+          },
+          "Noise extent e(p) of each sample's fit (max distance of its fitted points to the "
+          "circle), float64 (N,); NaN where the sample has no fit (duplicates, hnn-crust).")
+      .def_property_readonly(
+          "fit_center",
+          [](PyResult& r) {
+            if (!r.fit_center) {
+              py::array_t<double> a({static_cast<py::ssize_t>(r.result.samples.size()),
+                                     py::ssize_t{2}});
+              auto out = a.mutable_unchecked<2>();
+              for (std::size_t i = 0; i < r.result.samples.size(); ++i) {
+                const Sample& s = r.result.samples[i];
+                const auto row = static_cast<py::ssize_t>(i);
+                out(row, 0) = s.has_fit ? s.fit_center.x : kNaN;
+                out(row, 1) = s.has_fit ? s.fit_center.y : kNaN;
+              }
+              r.fit_center = read_only(a);
+            }
+            return *r.fit_center;
+          },
+          "Centre of each sample's final circle fit, float64 (N, 2); for a straight-line fit "
+          "(see fit_is_line) the sample's projection onto the line; NaN where there is no fit.")
+      .def_property_readonly(
+          "fit_radius",
+          [](PyResult& r) {
+            return per_sample<double>(r, r.fit_radius, [](const Sample& s) {
+              return s.has_fit ? s.fit_radius : kNaN;
+            });
+          },
+          "Radius of each sample's final circle fit, float64 (N,); 0 for a straight-line fit, "
+          "NaN where there is no fit.")
+      .def_property_readonly(
+          "fit_is_line",
+          [](PyResult& r) {
+            return per_sample<bool>(r, r.fit_is_line,
+                                    [](const Sample& s) { return s.has_fit && s.fit_is_line; });
+          },
+          "True where the sample's final fit is a straight line (a degenerate circle), bool (N,).")
+      .def_property_readonly(
+          "has_fit",
+          [](PyResult& r) {
+            return per_sample<bool>(r, r.has_fit, [](const Sample& s) { return s.has_fit; });
+          },
+          "True where the sample has a fit (False for duplicates and for method hnn-crust), "
+          "bool (N,).")
+      .def_property_readonly(
+          "positions",
+          [](PyResult& r) {
+            if (!r.positions) {
+              std::vector<Point> p(r.result.samples.size());
+              for (std::size_t i = 0; i < p.size(); ++i) p[i] = r.result.samples[i].position;
+              r.positions = read_only(py::array_t<double>(
+                  {static_cast<py::ssize_t>(p.size()), py::ssize_t{2}},
+                  reinterpret_cast<const double*>(p.data())));
+            }
+            return *r.positions;
+          },
+          "Output position of each sample (denoised unless denoise=False), float64 (N, 2).")
+      .def_property_readonly(
+          "curve_index",
+          [](PyResult& r) {
+            return per_sample<std::int64_t>(r, r.curve_index, [](const Sample& s) {
+              return s.curve == Sample::none ? std::int64_t{-1} : std::int64_t{s.curve};
+            });
+          },
+          "Index into curves of the curve each sample lies on, int64 (N,); -1 if on none.")
+      .def_property_readonly(
+          "duplicate_of",
+          [](PyResult& r) {
+            return per_sample<std::int64_t>(r, r.duplicate_of, [](const Sample& s) {
+              return s.duplicate_of == Sample::none ? std::int64_t{-1}
+                                                    : std::int64_t{s.duplicate_of};
+            });
+          },
+          "For an exact duplicate, the index of the sample it was merged into, int64 (N,); -1 "
+          "otherwise.")
+      .def_property_readonly(
+          "stats", [](const PyResult& r) { return stats_dict(r.result.stats); },
+          "Counters of the run as a dict: method, seconds, passes, visits, fits, operations "
+          "(the paper's Table 1 column), pass_cap_hit, duplicates, threads.")
+      .def_readonly("input_points", &PyResult::input,
+                    "The points the result was computed from: a read-only view of the array "
+                    "reconstruct() read (the caller's array itself when it was C-contiguous "
+                    "float64), float64 (N, 2).")
+      .def("__repr__", [](const PyResult& r) {
+        std::size_t closed = 0;
+        for (const Curve& c : r.result.curves) closed += c.closed ? 1 : 0;
+        return "<fitconnect.Result " + r.result.stats.method + ": " +
+               std::to_string(r.result.curves.size()) + " curves (" + std::to_string(closed) +
+               " closed), " + std::to_string(r.result.removed().size()) + " of " +
+               std::to_string(r.result.samples.size()) + " samples removed>";
+      });
+
+  m.def("reconstruct", &run_reconstruct, py::arg("points").noconvert(), py::arg("method"),
+        py::arg("denoise"),
+        "reconstruct(points, method, denoise) -> Result\n\n"
+        "The unchecked core call: points must be a C-contiguous float64 array of shape (N, 2). "
+        "Use fitconnect.reconstruct(), which accepts any array-like and explains bad input.");
+
+  // Toolkit bindings (sample, evaluate) and render go here once their C++ modules land.
+}
+
+}  // namespace fitconnect::python
+
+PYBIND11_MODULE(_core, m) { fitconnect::python::bind(m); }
