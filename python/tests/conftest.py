@@ -7,6 +7,8 @@ being collected, pytest's exit code 5) must never look like success under ctest.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import pytest
 
@@ -39,6 +41,7 @@ def ellipse(n, a, b, c=(0.0, 0.0)):
     return np.c_[c[0] + a * np.cos(t), c[1] + b * np.sin(t)]
 
 
+@functools.lru_cache(maxsize=None)
 def fitconnect_available():
     """True once the FitConnect method is implemented in the C++ core."""
     try:

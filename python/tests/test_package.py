@@ -1,0 +1,90 @@
+"""The package surface: version, docstrings on everything public, and .pyi stubs that describe
+exactly what the runtime offers."""
+
+from __future__ import annotations
+
+import ast
+import inspect
+import re
+from pathlib import Path
+
+import fitconnect
+from fitconnect import _core
+
+PACKAGE_DIR = Path(fitconnect.__file__).parent
+SOURCE_ROOT = Path(__file__).resolve().parents[2]
+
+
+def public_attributes(cls):
+    return {name for name in vars(cls) if not name.startswith("_")}
+
+
+def stub_tree(name):
+    return ast.parse((PACKAGE_DIR / name).read_text(), filename=name)
+
+
+def stub_class_members(tree, cls_name):
+    for node in tree.body:
+        if isinstance(node, ast.ClassDef) and node.name == cls_name:
+            return {
+                n.name if isinstance(n, ast.FunctionDef) else n.targets[0].id
+                for n in node.body
+                if isinstance(n, (ast.FunctionDef, ast.Assign))
+            }
+    raise AssertionError(f"class {cls_name} missing from the stub")
+
+
+def stub_top_level_names(tree):
+    names = set()
+    for node in tree.body:
+        if isinstance(node, (ast.FunctionDef, ast.ClassDef)):
+            names.add(node.name)
+        elif isinstance(node, ast.AnnAssign):
+            names.add(node.target.id)
+        elif isinstance(node, ast.ImportFrom) and node.level > 0:  # re-exports, not typing helpers
+            names.update(alias.asname or alias.name for alias in node.names)
+    return names
+
+
+def test_version_is_the_project_version():
+    project = re.search(r"project\(fitconnect VERSION (\S+)", (SOURCE_ROOT / "CMakeLists.txt").read_text())
+    assert fitconnect.__version__ == project.group(1)
+    assert re.fullmatch(r"\d+\.\d+\.\d+", fitconnect.__version__)
+
+
+def test_everything_public_has_a_docstring():
+    assert fitconnect.__doc__ and len(fitconnect.__doc__) > 200
+    for name in fitconnect.__all__:
+        obj = getattr(fitconnect, name)
+        if callable(obj):
+            assert inspect.getdoc(obj), name
+    for cls in (fitconnect.Result, fitconnect.Curve):
+        for name in public_attributes(cls):
+            assert inspect.getdoc(getattr(cls, name)), f"{cls.__name__}.{name}"
+    for member in fitconnect.SampleClass:
+        assert member.__doc__
+
+
+def test_stubs_match_the_runtime_classes():
+    core = stub_tree("_core.pyi")
+    for cls in (_core.Result, _core.Curve):
+        stubbed = stub_class_members(core, cls.__name__)
+        runtime = public_attributes(cls) | ({"__len__"} if hasattr(cls, "__len__") else set())
+        assert stubbed == runtime, cls.__name__
+    core_names = {n for n in dir(_core) if not n.startswith("_")} | {"__version__"}
+    assert stub_top_level_names(core) == core_names
+
+
+def test_package_stub_covers_all_exports():
+    package = stub_tree("__init__.pyi")
+    assert set(fitconnect.__all__) <= stub_top_level_names(package)
+    assert stub_class_members(package, "SampleClass") == {k.name for k in fitconnect.SampleClass}
+    assert (PACKAGE_DIR / "py.typed").is_file()
+
+
+def test_reconstruct_signature_is_keyword_only_after_points():
+    sig = inspect.signature(fitconnect.reconstruct)
+    assert list(sig.parameters) == ["points", "method", "denoise"]
+    assert sig.parameters["method"].kind is inspect.Parameter.KEYWORD_ONLY
+    assert sig.parameters["method"].default == "fitconnect"
+    assert sig.parameters["denoise"].default is True

@@ -1,0 +1,220 @@
+"""reconstruct() through Python: the shapes of the C++ tests give the same curves, whatever the
+array layout or dtype, and the Result's arrays have the documented shapes and meaning."""
+
+from __future__ import annotations
+
+import gc
+import threading
+
+import numpy as np
+import pytest
+
+import fitconnect
+from conftest import circle, ellipse
+from fitconnect import SampleClass
+
+
+def assert_cyclic_order(indices, order):
+    """`indices` visits `order` (a sequence of input indices) as a cycle, in either direction."""
+    indices = [int(i) for i in indices]
+    order = [int(i) for i in order]
+    assert sorted(indices) == sorted(order)
+    start = order.index(indices[0])
+    forward = order[start:] + order[:start]
+    backward = [forward[0]] + forward[1:][::-1]
+    assert indices in (forward, backward)
+
+
+def curve_sets(result):
+    """The curves as a set of (closed, frozenset of indices), independent of order and numbering."""
+    return {(c.closed, frozenset(int(i) for i in c.indices)) for c in result.curves}
+
+
+def assert_on_circle(points, r=1.0, c=(0.0, 0.0), tol=1e-6):
+    d = np.hypot(points[:, 0] - c[0], points[:, 1] - c[1])
+    assert np.max(np.abs(d - r)) < tol * r
+
+
+def test_dense_circle_is_one_closed_curve_in_angular_order(method):
+    n = 100
+    p = circle(n, r=2.5, c=(1.0, -3.0))
+    result = fitconnect.reconstruct(p, method=method)
+    assert len(result.curves) == 1
+    curve = result.curves[0]
+    assert curve.closed and len(curve) == n
+    assert_cyclic_order(curve.indices, range(n))
+    assert_on_circle(curve.points, r=2.5, c=(1.0, -3.0))
+    assert result.removed.size == 0
+    assert np.all(result.sample_class == SampleClass.CURVE)
+    assert np.all(result.curve_index == 0)
+    assert result.stats["method"] == method
+
+
+def test_ellipse_is_one_closed_curve_in_parameter_order(method):
+    n = 200
+    p = ellipse(n, 3.0, 1.0, c=(0.5, 0.5))
+    result = fitconnect.reconstruct(p, method=method)
+    assert len(result.curves) == 1 and result.curves[0].closed
+    assert_cyclic_order(result.curves[0].indices, range(n))
+    q = result.curves[0].points - 0.5
+    assert np.max(np.abs((q[:, 0] / 3.0) ** 2 + q[:, 1] ** 2 - 1)) < 1e-3
+
+
+def test_two_disjoint_circles_shuffled_give_two_closed_curves(method):
+    a, b = circle(80, r=1.0), circle(120, r=1.5, c=(5.0, 0.0), phase=0.1)
+    p = np.vstack([a, b])
+    perm = np.random.default_rng(7).permutation(len(p))
+    result = fitconnect.reconstruct(p[perm], method=method)
+    assert len(result.curves) == 2
+    # Back in the unshuffled numbering, each curve is one circle, visited in angular order.
+    for curve in result.curves:
+        original = perm[curve.indices]
+        assert curve.closed
+        if original[0] < 80:
+            assert_cyclic_order(original, range(80))
+        else:
+            assert_cyclic_order(original, range(80, 200))
+    assert sorted(len(c) for c in result.curves) == [80, 120]
+    assert result.curve_index.min() == 0 and result.curve_index.max() == 1
+
+
+def test_layouts_and_dtypes_give_the_same_curves(method):
+    p = np.vstack([circle(90), circle(60, r=0.8, c=(4.0, 1.0))])
+    expected = curve_sets(fitconnect.reconstruct(p, method=method))
+    wide = np.zeros((len(p), 5))
+    wide[:, 1], wide[:, 3] = p[:, 0], p[:, 1]
+    variants = {
+        "fortran": np.asfortranarray(p),
+        "strided": wide[:, 1::2],
+        "reversed rows": p[::-1][::-1],
+        "transposed": np.ascontiguousarray(p.T).T,
+        "float32": p.astype(np.float32),
+        "big-endian": p.astype(">f8"),
+        "list": p.tolist(),
+        "tuple rows": [tuple(row) for row in p],
+    }
+    for name, points in variants.items():
+        assert curve_sets(fitconnect.reconstruct(points, method=method)) == expected, name
+
+
+def test_integer_coordinates_are_accepted():
+    n = 60
+    p = np.rint(circle(n, r=1000.0)).astype(np.int64)
+    result = fitconnect.reconstruct(p, method="hnn-crust")
+    assert len(result.curves) == 1
+    assert_cyclic_order(result.curves[0].indices, range(n))
+    assert result.input_points.dtype == np.float64
+
+
+def test_c_contiguous_float64_is_read_in_place_and_others_are_converted():
+    p = circle(50)
+    result = fitconnect.reconstruct(p, method="hnn-crust")
+    assert np.shares_memory(result.input_points, p)
+    assert not result.input_points.flags.writeable
+    converted = fitconnect.reconstruct(p.astype(np.float32), method="hnn-crust")
+    assert not np.shares_memory(converted.input_points, p)
+    assert converted.input_points.dtype == np.float64 and converted.input_points.flags.c_contiguous
+
+
+def test_denoise_false_keeps_the_input_positions(method):
+    p = circle(70, r=3.0)
+    result = fitconnect.reconstruct(p, method=method, denoise=False)
+    for curve in result.curves:
+        np.testing.assert_array_equal(curve.points, p[curve.indices])
+    np.testing.assert_array_equal(result.positions, p)
+
+
+def test_per_sample_arrays_have_documented_shapes_dtypes_and_are_read_only(method):
+    n = 64
+    result = fitconnect.reconstruct(circle(n, r=2.0), method=method)
+    arrays = {
+        "sample_class": (np.uint8, (n,)),
+        "noise": (np.float64, (n,)),
+        "fit_center": (np.float64, (n, 2)),
+        "fit_radius": (np.float64, (n,)),
+        "fit_is_line": (np.bool_, (n,)),
+        "has_fit": (np.bool_, (n,)),
+        "positions": (np.float64, (n, 2)),
+        "curve_index": (np.int64, (n,)),
+        "duplicate_of": (np.int64, (n,)),
+        "removed": (np.uint32, (0,)),
+    }
+    for name, (dtype, shape) in arrays.items():
+        a = getattr(result, name)
+        assert a.dtype == dtype and a.shape == shape, name
+        with pytest.raises(ValueError):
+            a[...] = 0
+    curve = result.curves[0]
+    assert curve.indices.dtype == np.uint32 and curve.points.shape == (n, 2)
+    with pytest.raises(ValueError):
+        curve.indices[0] = 1
+    # Fits: none for hnn-crust (NaN), the circle itself for fitconnect.
+    if method == "hnn-crust":
+        assert not result.has_fit.any()
+        assert np.isnan(result.fit_radius).all() and np.isnan(result.fit_center).all()
+        assert np.isnan(result.noise).all()
+    else:
+        assert result.has_fit.all() and not result.fit_is_line.any()
+        np.testing.assert_allclose(result.fit_radius, 2.0, rtol=1e-6)
+        np.testing.assert_allclose(result.fit_center, 0.0, atol=1e-6)
+        assert np.all(result.noise < 1e-6)
+    assert set(curve.noise) == {"max", "mean", "rms"}
+
+
+def test_stats_is_a_dict_of_counters(method):
+    stats = fitconnect.reconstruct(circle(40), method=method).stats
+    assert isinstance(stats, dict)
+    assert stats["method"] == method
+    for key in ("passes", "visits", "fits", "operations", "duplicates", "threads"):
+        assert isinstance(stats[key], int) and stats[key] >= 0, key
+    assert isinstance(stats["pass_cap_hit"], bool) and stats["seconds"] >= 0
+
+
+def test_exact_duplicates_are_merged_and_reported():
+    p = circle(50)
+    with_dups = np.vstack([p, p[[3, 10]]])
+    result = fitconnect.reconstruct(with_dups, method="hnn-crust")
+    assert result.stats["duplicates"] == 2
+    np.testing.assert_array_equal(result.duplicate_of[50:], [3, 10])
+    assert np.all(result.duplicate_of[:50] == -1)
+    np.testing.assert_array_equal(result.removed, [50, 51])
+    assert np.all(result.sample_class[50:] == SampleClass.REMOVED)
+    assert curve_sets(result) == {(True, frozenset(range(50)))}
+
+
+def test_curves_outlive_the_result_and_the_input():
+    p = circle(30)
+    curve = fitconnect.reconstruct(p, method="hnn-crust").curves[0]
+    indices, points = curve.indices, curve.points
+    del p
+    gc.collect()
+    assert_cyclic_order(indices, range(30))
+    assert_on_circle(points)
+
+
+def test_concurrent_calls_from_threads_agree():
+    p = np.vstack([circle(300), circle(200, r=0.5, c=(3.0, 0.0))])
+    expected = curve_sets(fitconnect.reconstruct(p, method="hnn-crust"))
+    results = [None] * 4
+
+    def work(k):
+        results[k] = curve_sets(fitconnect.reconstruct(p, method="hnn-crust"))
+
+    threads = [threading.Thread(target=work, args=(k,)) for k in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert all(r == expected for r in results)
+
+
+def test_sample_class_enum_matches_the_core():
+    assert [k.value for k in SampleClass] == [0, 1, 2, 3]
+    assert tuple(k.name.lower() for k in SampleClass) == fitconnect._core.SAMPLE_CLASS_NAMES
+    assert SampleClass(3) is SampleClass.REMOVED
+
+
+def test_repr_names_counts():
+    result = fitconnect.reconstruct(np.vstack([circle(40), circle(40, c=(5, 0))]), method="hnn-crust")
+    assert "2 curves (2 closed)" in repr(result)
+    assert "closed, 40 vertices" in repr(result.curves[0])
