@@ -86,7 +86,7 @@ def test_layouts_and_dtypes_give_the_same_curves(method):
     variants = {
         "fortran": np.asfortranarray(p),
         "strided": wide[:, 1::2],
-        "reversed rows": p[::-1][::-1],
+        "negative strides": p[::-1, ::-1].copy()[::-1, ::-1],
         "transposed": np.ascontiguousarray(p.T).T,
         "float32": p.astype(np.float32),
         "big-endian": p.astype(">f8"),
