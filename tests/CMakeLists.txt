@@ -16,3 +16,8 @@ function(fitconnect_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+
+fitconnect_add_test(neighbors_test neighbors_test.cpp)
+fitconnect_add_test(circle_fit_test circle_fit_test.cpp)
+fitconnect_add_test(hnn_crust_test hnn_crust_test.cpp)
+fitconnect_add_test(curves_test curves_test.cpp)
