@@ -41,6 +41,12 @@ def ellipse(n, a, b, c=(0.0, 0.0)):
     return np.c_[c[0] + a * np.cos(t), c[1] + b * np.sin(t)]
 
 
+def arc(n, r, t0, t1, c=(0.0, 0.0)):
+    """n samples of a circular arc from angle t0 to t1, both ends included."""
+    t = t0 + (t1 - t0) * np.arange(n) / (n - 1)
+    return np.c_[c[0] + r * np.cos(t), c[1] + r * np.sin(t)]
+
+
 @functools.lru_cache(maxsize=None)
 def fitconnect_available():
     """True once the FitConnect method is implemented in the C++ core."""

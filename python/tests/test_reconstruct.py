@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import fitconnect
-from conftest import circle, ellipse
+from conftest import arc, circle, ellipse
 from fitconnect import SampleClass
 
 
@@ -95,6 +95,54 @@ def test_layouts_and_dtypes_give_the_same_curves(method):
     }
     for name, points in variants.items():
         assert curve_sets(fitconnect.reconstruct(points, method=method)) == expected, name
+
+
+# The cases of tests/hnn_crust_test.cpp: (pieces as (points, closed), shuffle seed).
+CPP_CASES = {
+    "circle 1000": ([(circle(1000), True)], 1),
+    "far small circle": ([(circle(1000, 5e-3, (1e4, -3e4), 0.1), True)], 2),
+    "circle 50": ([(circle(50, 2.0), True)], 4),
+    "ellipse 2:1": ([(ellipse(1000, 2.0, 1.0, (3, -1)), True)], 1),
+    "ellipse 1:0.3": ([(ellipse(1000, 1.0, 0.3), True)], 5),
+    "disjoint circles": ([(circle(500), True), (circle(500, 1.0, (3, 0)), True)], 3),
+    "nested circles": ([(circle(700, 2.0), True), (circle(300, 0.5, (0.3, 0.2)), True)], 6),
+    "circle + ellipse": ([(circle(400, 1.0, (-3, 0)), True),
+                          (ellipse(600, 1.5, 0.8, (2, 0.5)), True)], 9),
+    "3/4 arc": ([(arc(300, 1.0, 0.0, 1.5 * np.pi), False)], 1),
+    "short arc": ([(arc(100, 4.0, 0.2, 0.9, (-7, 7)), False)], 2),
+    "arc + circle": ([(arc(200, 1.0, 0.0, 1.0), False), (circle(200, 0.5, (3, 3)), True)], 8),
+}
+
+
+@pytest.mark.parametrize("case", list(CPP_CASES))
+def test_the_cpp_test_shapes_are_recovered_in_shuffled_order(method, case):
+    pieces, seed = CPP_CASES[case]
+    p = np.vstack([points for points, _ in pieces])
+    piece_of = np.concatenate([np.full(len(points), k) for k, (points, _) in enumerate(pieces)])
+    start = np.cumsum([0] + [len(points) for points, _ in pieces])
+    perm = np.random.default_rng(seed).permutation(len(p))
+    result = fitconnect.reconstruct(p[perm], method=method)
+    assert len(result.curves) == len(pieces)
+    seen = set()
+    for curve in result.curves:
+        original = perm[curve.indices]
+        k = int(piece_of[original[0]])
+        assert k not in seen
+        seen.add(k)
+        closed = pieces[k][1]
+        assert curve.closed == closed
+        order = list(range(start[k], start[k + 1]))
+        if closed:
+            assert_cyclic_order(original, order)
+        else:
+            assert original.tolist() in (order, order[::-1])
+    # Termini exactly at the two ends of the open pieces, nothing removed.
+    ends = [start[k] for k, (_, closed) in enumerate(pieces) if not closed]
+    ends += [start[k + 1] - 1 for k, (_, closed) in enumerate(pieces) if not closed]
+    expected = np.full(len(p), SampleClass.CURVE)
+    expected[ends] = SampleClass.TERMINUS
+    np.testing.assert_array_equal(result.sample_class[np.argsort(perm)], expected)
+    assert result.removed.size == 0
 
 
 def test_integer_coordinates_are_accepted():
