@@ -12,6 +12,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libnanoflann-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libcairo2-dev
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
 )
 
