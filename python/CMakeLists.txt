@@ -30,7 +30,7 @@ add_dependencies(fitconnect_python fitconnect_python_files)
 if(FITCONNECT_BUILD_TESTS)
   # One ctest entry per pytest file. Any non-zero pytest exit fails the entry, including 5 ("no
   # tests collected"); tests/conftest.py also fails a run in which every test was skipped.
-  set(_test_files test_reconstruct.py test_errors.py test_package.py test_example.py)
+  set(_test_files test_reconstruct.py test_errors.py test_io.py test_package.py test_example.py)
   set(_env PYTHONPATH=${FITCONNECT_PYTHON_DIR} PYTHONDONTWRITEBYTECODE=1 MPLBACKEND=Agg
       FITCONNECT_EXAMPLES_DIR=${PROJECT_SOURCE_DIR}/examples/python)
   if(TARGET fitconnect_cli)

@@ -33,12 +33,18 @@ __version__: str = _core.__version__
 
 __all__ = [
     "Curve",
+    "FORMATS",
     "METHODS",
     "Result",
     "SampleClass",
     "__version__",
+    "read_points",
     "reconstruct",
+    "write",
 ]
+
+#: Output formats of write(), chosen from the file extension unless given.
+FORMATS: tuple[str, ...] = ("json", "obj", "xy", "svg", "geojson")
 
 #: The algorithms reconstruct() offers: FitConnect (noisy input, open curves, outliers) and
 #: HNN-Crust (the noise-free base case).
@@ -133,6 +139,72 @@ def reconstruct(points: Any, *, method: str = "fitconnect", denoise: bool = True
     return _core.reconstruct(_as_points(points), method, bool(denoise))
 
 
-# Point and result files (read_points, write) are added below once the io module lands; the
-# toolkit (sample, evaluate) and render() follow the same pattern: check in Python, compute in
-# _core with the GIL released.
+def _as_path(path: Any, name: str = "path") -> str:
+    """`path` (str or os.PathLike) as a str; TypeError for anything else."""
+    try:
+        path = os.fspath(path)
+    except TypeError:
+        raise TypeError(
+            f"{name} must be a str or os.PathLike, got {type(path).__name__}"
+        ) from None
+    if isinstance(path, bytes):
+        path = os.fsdecode(path)
+    if not path:
+        raise ValueError(f"{name} is empty")
+    return path
+
+
+def read_points(path: PathLike) -> np.ndarray:
+    """Reads a point file into a float64 array of shape (N, 2).
+
+    Text files hold one point per line (``x y``, separated by spaces, tabs or a comma; ``#``
+    comments, blank lines and one header line are skipped; extra columns are ignored); PLY files
+    (ascii or binary_little_endian) need an ``element vertex`` with float or double ``x`` and
+    ``y``. The kind is detected from the first bytes. ``"-"`` reads standard input.
+
+    Raises:
+        OSError: the file cannot be opened or read.
+        ValueError: its contents are malformed (the message names file and line), a coordinate
+            is not finite, or it holds no point.
+    """
+    return _core.read_points(_as_path(path))
+
+
+def write(
+    result: Result,
+    path: PathLike,
+    *,
+    format: str | None = None,
+    details: bool = False,
+) -> None:
+    """Writes a reconstruction result to a file, completely or not at all.
+
+    Args:
+        result: what reconstruct() returned (it keeps the input points, which SVG draws).
+        path: the output file; ``"-"`` writes JSON to the process's standard output.
+        format: one of FORMATS; by default taken from the extension (.json .obj .xy .txt .svg
+            .geojson).
+        details: JSON only: add a ``samples`` array with each sample's class, fit and noise.
+
+    The bytes are exactly those of the command-line tool (``fitconnect reconstruct IN -o OUT``).
+
+    Raises:
+        TypeError: result is not a Result, or an argument has the wrong type.
+        ValueError: unknown format or extension.
+        OSError: the folder does not exist or the write fails.
+    """
+    if not isinstance(result, Result):
+        raise TypeError(f"result must be a fitconnect.Result, got {type(result).__name__}")
+    path = _as_path(path)
+    if format is not None:
+        if not isinstance(format, str):
+            raise TypeError(f"format must be a str or None, got {type(format).__name__}")
+        if format not in FORMATS:
+            raise ValueError(f"unknown format {format!r}; expected one of {FORMATS}")
+    if not isinstance(details, (bool, np.bool_)):
+        raise TypeError(f"details must be a bool, got {type(details).__name__}")
+    _core.write(result, path, format, bool(details))
+
+
+# The toolkit (sample, evaluate) and render() go here once their C++ modules land, in the same
+# pattern: check the arguments in Python, compute in _core with the GIL released.

@@ -65,9 +65,17 @@ class Result:
     @property
     def stats(self) -> dict[str, Any]:
         """Counters of the run: method, seconds, passes, visits, fits, operations, ..."""
+    def to_json(self, details: bool = False) -> str:
+        """The result as the JSON document the CLI writes."""
     @property
     def input_points(self) -> npt.NDArray[np.float64]:
         """The points the result was computed from, shape (N, 2), read-only."""
 
 def reconstruct(points: npt.NDArray[np.float64], method: str, denoise: bool) -> Result:
     """Unchecked core call: points must be C-contiguous float64 of shape (N, 2)."""
+
+def read_points(path: str) -> npt.NDArray[np.float64]:
+    """Unchecked core call behind fitconnect.read_points()."""
+
+def write(result: Result, path: str, format: str | None, details: bool) -> None:
+    """Unchecked core call behind fitconnect.write()."""

@@ -4,10 +4,12 @@
 // checking with friendly messages lives in the pure-Python layer (fitconnect/__init__.py).
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
 
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <filesystem>
 #include <limits>
 #include <optional>
 #include <span>
@@ -17,6 +19,7 @@
 #include <vector>
 
 #include "fitconnect/fitconnect.h"
+#include "fitconnect/io.h"
 
 namespace py = pybind11;
 
@@ -87,6 +90,36 @@ PyResult run_reconstruct(const PointArray& points, const std::string& method, bo
   }
   out.input = read_only(points.attr("view")());
   return out;
+}
+
+/// An (N, 2) float64 array that takes ownership of `points` (no copy: the vector's buffer is the
+/// array's memory, freed by a capsule when the array goes away).
+py::array owning_point_array(std::vector<Point>&& points) {
+  auto* owned = new std::vector<Point>(std::move(points));
+  py::capsule free_when_done(owned, [](void* p) { delete static_cast<std::vector<Point>*>(p); });
+  const auto rows = static_cast<py::ssize_t>(owned->size());
+  return py::array_t<double>({rows, py::ssize_t{2}},
+                             {py::ssize_t{sizeof(Point)}, py::ssize_t{sizeof(double)}},
+                             reinterpret_cast<const double*>(owned->data()), free_when_done);
+}
+
+py::array run_read_points(const std::string& path) {
+  std::vector<Point> points;
+  {
+    py::gil_scoped_release release;
+    points = read_points(std::filesystem::path(path));
+  }
+  return owning_point_array(std::move(points));
+}
+
+void run_write(const PyResult& r, const std::string& path, const std::optional<std::string>& format,
+               bool details) {
+  const Format f = format ? parse_format(*format) : path == "-" ? Format::json
+                                                                : format_from_path(path);
+  const std::span<const Point> input(reinterpret_cast<const Point*>(r.input.data()),
+                                     static_cast<std::size_t>(r.input.shape(0)));
+  py::gil_scoped_release release;
+  write_result(std::filesystem::path(path), r.result, input, f, WriteOptions{.details = details});
 }
 
 py::dict stats_dict(const Stats& s) {
@@ -286,6 +319,16 @@ void bind(py::module_& m) {
           "stats", [](const PyResult& r) { return stats_dict(r.result.stats); },
           "Counters of the run as a dict: method, seconds, passes, visits, fits, operations "
           "(the paper's Table 1 column), pass_cap_hit, duplicates, threads.")
+      .def(
+          "to_json",
+          [](const PyResult& r, bool details) {
+            return to_json(r.result, WriteOptions{.details = details});
+          },
+          py::arg("details") = false,
+          "to_json(details=False) -> str\n\n"
+          "The result as the JSON document the CLI writes (`fitconnect reconstruct IN -o "
+          "OUT.json`, with --details when details=True: a 'samples' array with each sample's "
+          "class, fit and noise). Schema: docs/formats.md.")
       .def_readonly("input_points", &PyResult::input,
                     "The points the result was computed from: a read-only view of the array "
                     "reconstruct() read (the caller's array itself when it was C-contiguous "
@@ -304,6 +347,12 @@ void bind(py::module_& m) {
         "reconstruct(points, method, denoise) -> Result\n\n"
         "The unchecked core call: points must be a C-contiguous float64 array of shape (N, 2). "
         "Use fitconnect.reconstruct(), which accepts any array-like and explains bad input.");
+
+  m.def("read_points", &run_read_points, py::arg("path"),
+        "read_points(path) -> numpy.ndarray\n\nUnchecked core call behind fitconnect.read_points().");
+  m.def("write", &run_write, py::arg("result"), py::arg("path"), py::arg("format"),
+        py::arg("details"),
+        "write(result, path, format, details)\n\nUnchecked core call behind fitconnect.write().");
 
   // Toolkit bindings (sample, evaluate) and render go here once their C++ modules land.
 }
