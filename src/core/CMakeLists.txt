@@ -10,5 +10,6 @@ target_sources(fitconnect PRIVATE
   features.cpp
   curves.cpp
   hnn_crust.cpp
+  blend.cpp
   reconstruct.cpp
 )

@@ -2,10 +2,12 @@
 //   §9 prepare the input (unit frame, duplicates merged)
 //   §3 HNN-Crust, or §4 FitConnect's Algorithm 1 (visit loop with termini, corners, outliers)
 //   order the curves and check the manifold guarantees
+//   §4.4 blend the fits to denoise the output vertices
 //   map everything back to the caller's frame and indices
 #include <chrono>
 #include <cmath>
 
+#include "core/blend.h"
 #include "core/connect.h"
 #include "core/curves.h"
 #include "core/geometry.h"
@@ -97,6 +99,11 @@ Result reconstruct(std::span<const Point> input, const Options& options) {
     case Method::fitconnect: conn = run_fitconnect(index, options, result.stats); break;
   }
   auto chains = extract_chains(conn.links);
+  // Output positions in the work frame: blended (§4.4) or the raw samples.
+  const std::vector<Point> positions =
+      options.denoise && !conn.fit.empty() && !conn.state.empty()
+          ? blend_positions(work.points, conn.state, conn.links, conn.fit)
+          : work.points;
 
   // Per-sample data in the caller's indices; duplicates point at their representative.
   const auto n = static_cast<std::uint32_t>(input.size());
@@ -121,10 +128,22 @@ Result reconstruct(std::span<const Point> input, const Options& options) {
     curve.closed = chain.closed;
     const auto curve_id = static_cast<std::uint32_t>(result.curves.size());
     double sum = 0.0, sum2 = 0.0;
-    for (std::uint32_t u : chain.vertices) {
+    const std::size_t m = chain.vertices.size();
+    for (std::size_t j = 0; j < m; ++j) {
+      const std::uint32_t u = chain.vertices[j];
       const std::uint32_t i = work.original[u];
       Sample& s = result.samples[i];
       s.curve = curve_id;
+      // Unmoved vertices keep the caller's exact coordinates (no round trip through the frame).
+      if (!(positions[u] == work.points[u])) s.position = work.to_original(positions[u]);
+      // §6.4: normals point to the right of the walking direction (outwards on the
+      // counter-clockwise closed curves), whichever side each fit's centre lies on.
+      if (s.has_fit) {
+        const std::uint32_t prev = chain.vertices[j > 0 ? j - 1 : (chain.closed ? m - 1 : 0)];
+        const std::uint32_t next = chain.vertices[j + 1 < m ? j + 1 : (chain.closed ? 0 : m - 1)];
+        const Point tangent = work.points[next] - work.points[prev];
+        if (cross(tangent, s.normal) > 0) s.normal = -1.0 * s.normal;
+      }
       const bool corner = !conn.state.empty() && conn.state[u] == State::corner;
       s.kind = corner ? SampleClass::corner
                : degree(conn.links, u) == 2 ? SampleClass::curve : SampleClass::terminus;
@@ -134,9 +153,8 @@ Result reconstruct(std::span<const Point> input, const Options& options) {
       sum += s.noise;
       sum2 += s.noise * s.noise;
     }
-    const auto m = static_cast<double>(chain.vertices.size());
-    curve.noise.mean = sum / m;
-    curve.noise.rms = std::sqrt(sum2 / m);
+    curve.noise.mean = sum / static_cast<double>(m);
+    curve.noise.rms = std::sqrt(sum2 / static_cast<double>(m));
     result.curves.push_back(std::move(curve));
   }
   result.stats.seconds =

@@ -1,0 +1,21 @@
+// Denoising by blending the local fits (paper §4.4, ALGORITHM.md §6.3): each output vertex moves
+// to the mean of the points where its normal line meets the circular fits that cover it.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "core/connect.h"
+
+namespace fitconnect::detail {
+
+/// \brief Blended positions of every (distinct) sample, in the frame of `points`.
+/// Corners and their partners keep their raw position; a CURVE vertex starts from its projection
+/// onto its own fit; every CURVE owner i adds, for each k in its fitted neighbourhood, the
+/// intersection of k's normal line with Γ(i) that lies within i's arc on k's side (the one
+/// angularly closest to k if both do). Samples no fit reaches keep their raw position.
+/// \param state, links, fit  the final state of the visit loop
+std::vector<Point> blend_positions(std::span<const Point> points, const std::vector<State>& state,
+                                   const Links& links, const std::vector<PointFit>& fit);
+
+}  // namespace fitconnect::detail

@@ -1,0 +1,146 @@
+// Denoising by blending (paper §4.4): the paper's Table 2 on the shared circles, no degradation of
+// clean input, and never worse than the input on seeded noisy circles.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/blend.h"
+#include "fitconnect/fitconnect.h"
+#include "fitconnect/io.h"
+#include "fitconnect/metrics.h"
+#include "manifold_check.h"
+#include "shapes.h"
+
+namespace fs = std::filesystem;
+using namespace fitconnect;
+using namespace fitconnect::test;
+
+namespace {
+
+Result run(const std::vector<Point>& pts, bool denoise = true) {
+  Options o;
+  o.denoise = denoise;
+  return reconstruct(pts, o);
+}
+
+struct Table2Row {
+  const char* file;
+  double in_max, in_mean, in_rms, out_max, out_mean, out_rms;  // REF (data README)
+};
+
+void PrintTo(const Table2Row& row, std::ostream* os) { *os << row.file; }
+
+class Table2 : public testing::TestWithParam<Table2Row> {};
+
+TEST_P(Table2, InputMatchesAndOutputIsWithinTenPercentOfRef) {
+  const Table2Row& row = GetParam();
+  const fs::path path = fs::path(FITCONNECT_DATA_DIR) / "synthetic" / row.file;
+  if (!fs::exists(path)) GTEST_SKIP() << "shared data not found at " << path.string();
+  const auto pts = read_points(path);
+  const ErrorStats in = circle_error(pts, {0, 0}, 1.0);
+  EXPECT_NEAR(in.max, row.in_max, 0.002);
+  EXPECT_NEAR(in.mean, row.in_mean, 0.002);
+  EXPECT_NEAR(in.rms, row.in_rms, 0.002);
+  const Result r = run(pts);
+  ASSERT_EQ(r.curves.size(), 1u);
+  const ErrorStats out = curve_circle_error(r.curves, {0, 0}, 1.0);
+  EXPECT_LE(out.max, 1.1 * row.out_max) << row.file;
+  EXPECT_LE(out.mean, 1.1 * row.out_mean) << row.file;
+  EXPECT_LE(out.rms, 1.1 * row.out_rms) << row.file;
+  std::printf("%-22s in %.3f %.3f %.3f | out %.3f %.3f %.3f | REF out %.3f %.3f %.3f\n", row.file,
+              in.max, in.mean, in.rms, out.max, out.mean, out.rms, row.out_max, row.out_mean,
+              row.out_rms);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    SharedCircles, Table2,
+    testing::Values(Table2Row{"tab1_circle_0.1r.txt", .076, .016, .023, .073, .013, .020},
+                    Table2Row{"tab1_circle_0.25r.txt", .183, .039, .059, .109, .024, .034},
+                    Table2Row{"tab1_circle_0.5r.txt", .367, .079, .117, .126, .041, .053},
+                    Table2Row{"tab1_circle_0.75r.txt", .553, .118, .175, .188, .053, .069},
+                    Table2Row{"tab1_circle_1r.txt", .741, .155, .230, .233, .079, .098}));
+
+TEST(Blend, CleanSamplesAreNotDegraded) {
+  for (std::size_t n : {50, 200, 1000}) {
+    const auto pts = shuffled(circle(n, 1.0), n);
+    const Result blended = run(pts), raw = run(pts, false);
+    ASSERT_EQ(blended.curves.size(), 1u);
+    const double b = curve_circle_exact_max(blended.curves, {0, 0}, 1.0);
+    const double a = curve_circle_exact_max(raw.curves, {0, 0}, 1.0);
+    EXPECT_LE(b, a + 1e-12) << n << " samples";
+    // Noise-free 3-point fits pass through the samples: the vertices stay put.
+    for (std::size_t k = 0; k < blended.curves[0].points.size(); ++k) {
+      EXPECT_NEAR(blended.curves[0].points[k].x, raw.curves[0].points[k].x, 1e-9);
+      EXPECT_NEAR(blended.curves[0].points[k].y, raw.curves[0].points[k].y, 1e-9);
+    }
+  }
+}
+
+TEST(Blend, NoisyCirclesAreNeverWorseThanTheInput) {
+  // 100 samples, δ = 0.25 r, the paper's noise model; the paper reports a worst ratio of 1.002.
+  double worst = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    auto pts = circle(100, 1.0);
+    add_noise(pts, 0.25, seed);
+    const Result r = run(shuffled(pts, seed));
+    ASSERT_EQ(r.curves.size(), 1u) << "seed " << seed;
+    const double in = circle_error(pts, {0, 0}, 1.0).max;
+    const double out = curve_circle_error(r.curves, {0, 0}, 1.0).max;
+    EXPECT_LE(out / in, 1.0) << "seed " << seed;
+    worst = std::max(worst, out / in);
+  }
+  std::printf("worst output/input max error ratio over 20 seeds: %.3f\n", worst);
+}
+
+TEST(Blend, NoDenoiseKeepsTheRawSamples) {
+  auto pts = circle(100, 1.0);
+  add_noise(pts, 0.2, 4);
+  const Result r = run(pts, false);
+  for (const Curve& c : r.curves)
+    for (std::size_t k = 0; k < c.indices.size(); ++k) EXPECT_EQ(c.points[k], pts[c.indices[k]]);
+  const Result d = run(pts, true);
+  ASSERT_EQ(d.curves.size(), r.curves.size());
+  EXPECT_EQ(d.curves[0].indices, r.curves[0].indices);  // connectivity never depends on blending
+  EXPECT_NE(d.curves[0].points, r.curves[0].points);
+}
+
+TEST(Blend, CornersAndTheirNeighboursAreNotMoved) {
+  const fs::path path = fs::path(FITCONNECT_DATA_DIR) / "synthetic" / "fig15a_sharpcorner.txt";
+  if (!fs::exists(path)) GTEST_SKIP() << "shared data not found at " << path.string();
+  const auto pts = read_points(path);
+  const Result r = run(pts);
+  ASSERT_EQ(check_manifold(r, pts.size()), "");
+  int corners = 0;
+  for (const Curve& c : r.curves) {
+    const std::size_t m = c.indices.size();
+    for (std::size_t k = 0; k < m; ++k) {
+      if (r.samples[c.indices[k]].kind != SampleClass::corner) continue;
+      ++corners;
+      for (std::size_t d : {m - 1, std::size_t{0}, std::size_t{1}}) {
+        const std::size_t j = (k + d) % m;
+        EXPECT_EQ(c.points[j], pts[c.indices[j]]) << "vertex " << c.indices[j];
+      }
+    }
+  }
+  EXPECT_GE(corners, 2);
+}
+
+TEST(Blend, StageOnAnExactCircleKeepsEveryVertex) {
+  using namespace fitconnect::detail;
+  const auto pts = circle(12, 1.0);
+  std::vector<State> state(pts.size(), State::curve);
+  Links links(pts.size());
+  std::vector<PointFit> fit(pts.size());
+  for (std::uint32_t i = 0; i < pts.size(); ++i) {
+    const std::uint32_t a = (i + 11) % 12, b = (i + 1) % 12;
+    links[i] = {a, b};
+    fit[i] = make_fit(pts, i, std::vector<std::uint32_t>{a, b, (i + 2) % 12, (i + 10) % 12});
+  }
+  const auto out = blend_positions(pts, state, links, fit);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    EXPECT_NEAR(out[i].x, pts[i].x, 1e-12);
+    EXPECT_NEAR(out[i].y, pts[i].y, 1e-12);
+  }
+}
+
+}  // namespace
