@@ -179,6 +179,34 @@ void remove_if_inside_edge(ConnectState& st, std::uint32_t p) {
   }
 }
 
+/// A pending point without links that the curve already passes: some CURVE point on each side of
+/// its fit, joined by a chain of CURVE points inside the fit. It can never be linked (CURVE points
+/// take no new partner), so REF lets it grow to the whole input and removes it at exhaustion (D3).
+bool bypassed_by_curve(const ConnectState& st, std::uint32_t p) {
+  const PointFit& f = st.fit[p];
+  // Only once everything around p is settled: then no neighbour can change p's outcome later.
+  for (const auto& list : f.side)
+    for (std::uint32_t q : list)
+      if (st.state[q] != State::curve && st.state[q] != State::corner && st.state[q] != State::removed)
+        return false;
+  for (std::uint32_t a : f.side[0]) {
+    if (st.state[a] != State::curve) continue;
+    for (std::uint32_t first : st.links[a]) {
+      std::uint32_t prev = a, cur = first;
+      for (std::size_t guard = 0; guard < f.size() && cur != kNone && cur != a; ++guard) {
+        const int side = f.side_of(cur);
+        if (side < 0 || st.state[cur] != State::curve) break;
+        if (side == 1) return true;
+        const std::uint32_t next = st.links[cur][0] == prev ? st.links[cur][1] : st.links[cur][0];
+        prev = cur;
+        cur = next;
+      }
+    }
+    return false;  // only the nearest CURVE point of L0 is tried
+  }
+  return false;
+}
+
 /// I: propagate Q — unlink every linked referrer of an affected point that became inconsistent.
 void propagate(ConnectState& st) {
   while (!st.affected.empty()) {
@@ -314,6 +342,10 @@ void visit(ConnectState& st, std::uint32_t p) {
   if (st.state[p] == State::conforming) update_links(st, p);  // F
   if (st.state[p] == State::conforming || st.state[p] == State::nonconforming)
     remove_if_inside_edge(st, p);  // G
+  if (st.state[p] == State::conforming && st.degree(p) == 0 && bypassed_by_curve(st, p)) {
+    st.set_state(p, State::removed);
+    st.affected.insert(p);
+  }
   if (st.state[p] == State::nonconforming) try_sharp_corner(st, p);  // H
   propagate(st);  // I
   // J. A failed larger fit keeps the last conforming fit and its links; K(p) keeps growing.
