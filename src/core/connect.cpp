@@ -207,6 +207,32 @@ bool bypassed_by_curve(const ConnectState& st, std::uint32_t p) {
   return false;
 }
 
+/// Local exhaustion (a documented deviation from REF, for speed; ALGORITHM.md §7.2): a pending
+/// point without links whose neighbourhood is settled and has grown to kGrowthFactor times the
+/// largest fitted neighbourhood among its curve neighbours (plus kGrowthSlack) is treated as
+/// exhausted. Points with a link are left alone: their growth purges inconsistent pieces (F6),
+/// which is how REF closes gaps in noisy curves. REF grows open ends,
+/// gap ends and outliers to the whole input (Θ(N) visits each) before applying D1-D3; the paper
+/// relates hole size to "the captured feature size, represented by the size of the local
+/// neighborhood fit" (§4.2), which is what the bound measures.
+constexpr std::size_t kGrowthFactor = 8;
+constexpr std::size_t kGrowthSlack = 32;
+
+bool locally_exhausted(const ConnectState& st, std::uint32_t p) {
+  const State sp = st.state[p];
+  if ((sp != State::conforming && sp != State::nonconforming) || st.degree(p) > 0) return false;
+  const PointFit& f = st.fit[p];
+  if (!f.exists()) return false;
+  std::size_t feature = 0;
+  for (const auto& list : f.side)
+    for (std::uint32_t q : list) {
+      if (is_pending(st.state[q])) return false;
+      if (st.state[q] != State::removed) feature = std::max(feature, st.fit[q].size());
+    }
+  // Among removed points only there is no feature to measure against: keep growing.
+  return feature > 0 && st.knn[p].size() >= kGrowthFactor * feature + kGrowthSlack;
+}
+
 /// I: propagate Q — unlink every linked referrer of an affected point that became inconsistent.
 void propagate(ConnectState& st) {
   while (!st.affected.empty()) {
@@ -322,7 +348,7 @@ void visit(ConnectState& st, std::uint32_t p) {
   if (old == State::unvisited) {
     knn.grow_to(st.index, p, 2);
     grew = true;
-  } else if (!knn.exhausted(st.index)) {
+  } else if (!knn.exhausted(st.index) && !locally_exhausted(st, p)) {
     grew = knn.grow(st.index, p);
   }
   if (grew) {
