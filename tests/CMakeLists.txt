@@ -38,9 +38,11 @@ if(TARGET fitconnect_cli)
   set_tests_properties(cli_inputs PROPERTIES FIXTURES_SETUP cli_inputs)
 
   # fitconnect_cli_test(NAME ARGS a|b|c [CODE n] [STDOUT re] [STDERR re] [STDIN file]
-  #                     [STDOUT_FILE file] [CHECK prog|args] [QUIET] [SETUP fixture] [REQUIRES fixture])
+  #                     [STDOUT_FILE file] [CHECK prog|args] [QUIET] [SETUP fixture] [REQUIRES fixture]
+  #                     [SAME a|b...] [DIFFERENT a|b...])
+  # SAME / DIFFERENT: pairs of files that must be byte-identical / must differ after the run.
   function(fitconnect_cli_test name)
-    cmake_parse_arguments(T "QUIET" "ARGS;CODE;STDOUT;STDERR;STDIN;STDOUT_FILE;CHECK;SETUP;REQUIRES" "" ${ARGN})
+    cmake_parse_arguments(T "QUIET" "ARGS;CODE;STDOUT;STDERR;STDIN;STDOUT_FILE;CHECK;SETUP;REQUIRES;SAME;DIFFERENT" "" ${ARGN})
     set(defs "-DEXE=$<TARGET_FILE:fitconnect_cli>" "-DARGS=${T_ARGS}")
     if(DEFINED T_CODE)
       list(APPEND defs "-DEXPECT_CODE=${T_CODE}")
@@ -63,6 +65,11 @@ if(TARGET fitconnect_cli)
     if(T_QUIET)
       list(APPEND defs "-DSTDERR_EMPTY=1")
     endif()
+    foreach(mode SAME DIFFERENT)
+      if(DEFINED T_${mode})
+        list(APPEND defs "-D${mode}=${T_${mode}}")
+      endif()
+    endforeach()
     add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} ${defs} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_cli.cmake)
     set(fixtures cli_inputs ${T_REQUIRES})
     set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED "${fixtures}")
@@ -208,3 +215,87 @@ endif()
 fitconnect_add_test(fitconnect_test fitconnect_test.cpp)
 fitconnect_add_test(fitconnect_data_test fitconnect_data_test.cpp)
 fitconnect_add_test(connect_stages_test connect_stages_test.cpp)
+
+# ---- CLI smoke tests of the toolkit (`sample`, `eval`, issue 5) ---------------------------------
+# Bad input exits 2 with a clear message and writes nothing; a seed gives byte-identical files;
+# sample -> reconstruct -> eval of a clean circle scores coverage ~1. The numbers themselves are
+# tested in sample_test and metrics_test.
+if(TARGET fitconnect_cli AND COMMAND fitconnect_cli_test)
+  set(S ${CLI_DIR})
+  fitconnect_cli_test(cli_sample_help ARGS sample|--help
+    STDOUT "SHAPE.*--count.*--spacing.*--eps.*--noise.*--noise-model.*--noise-profile.*--outliers.*--seed.*--ordered.*Examples:")
+  fitconnect_cli_test(cli_eval_help ARGS eval|--help STDOUT "RESULT.*--truth.*--json.*--tolerance.*--step")
+  # Bad usage and bad input: exit 2, a message naming the problem, no file left behind.
+  fitconnect_cli_test(cli_sample_unknown_shape ARGS sample|hexagon|-o|${S}/bad.xy CODE 2
+    STDERR "^fitconnect: error: unknown shape 'hexagon' \\(expected circle, ellipse, rectangle, rhombus, sine, spiral, svg or polyline\\)\n$"
+    CHECK "absent|${S}/bad.xy")
+  fitconnect_cli_test(cli_sample_needs_output ARGS sample|circle CODE 2 STDERR "--output is required")
+  fitconnect_cli_test(cli_sample_svg_needs_file ARGS sample|svg|-o|${S}/bad.xy CODE 2
+    STDERR "sample svg needs a FILE" CHECK "absent|${S}/bad.xy")
+  fitconnect_cli_test(cli_sample_circle_takes_no_file ARGS sample|circle|${S}/circle.xy|-o|${S}/bad.xy CODE 2
+    STDERR "sample circle takes no FILE" CHECK "absent|${S}/bad.xy")
+  fitconnect_cli_test(cli_sample_missing_svg ARGS sample|svg|${S}/no_such.svg|-o|${S}/bad.xy CODE 2
+    STDERR "no_such.svg: cannot open SVG file" CHECK "absent|${S}/bad.xy")
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/cli_bad.svg "<svg><path d=\"M 0 0 L 1\"/></svg>\n")
+  fitconnect_cli_test(cli_sample_malformed_svg ARGS sample|svg|${CMAKE_CURRENT_BINARY_DIR}/cli_bad.svg|-o|${S}/bad.xy
+    CODE 2 STDERR "cli_bad.svg:1: " CHECK "absent|${S}/bad.xy")
+  fitconnect_cli_test(cli_sample_count_and_eps ARGS sample|circle|--count|10|--eps|0.3|-o|${S}/bad.xy CODE 2
+    STDERR "excludes" CHECK "absent|${S}/bad.xy")
+  fitconnect_cli_test(cli_sample_bad_noise ARGS sample|circle|--noise|0.3parsec|-o|${S}/bad.xy CODE 2
+    STDERR "bad amount '0.3parsec' \\(expected a number, optionally with suffix diag or lfs" CHECK "absent|${S}/bad.xy")
+  fitconnect_cli_test(cli_sample_bad_noise_model ARGS sample|circle|--noise-model|laplace|-o|${S}/bad.xy CODE 2
+    STDERR "laplace" CHECK "absent|${S}/bad.xy")
+  fitconnect_cli_test(cli_sample_spacing_in_lfs ARGS sample|circle|--spacing|0.1lfs|-o|${S}/bad.xy CODE 2
+    STDERR "a spacing relative to lfs is ε-sampling: use eps" CHECK "absent|${S}/bad.xy")
+  fitconnect_cli_test(cli_sample_zero_radius ARGS sample|circle|--radius|0|-o|${S}/bad.xy CODE 2
+    STDERR "radius must be positive" CHECK "absent|${S}/bad.xy")
+  fitconnect_cli_test(cli_sample_jitter_range ARGS sample|circle|--jitter|2|-o|${S}/bad.xy CODE 2
+    STDERR "--jitter" CHECK "absent|${S}/bad.xy")
+  fitconnect_cli_test(cli_sample_missing_folder ARGS sample|circle|-o|${S}/no_such_folder/p.xy CODE 2
+    STDERR "no_such_folder/p.xy: folder does not exist" CHECK "absent|${S}/no_such_folder")
+
+  # Same seed, same bytes (points and truth); another seed, other points.
+  set(SEED_ARGS sample|ellipse|--count|300|--noise|0.02|--noise-model|gauss|--outliers|0.1|--jitter|0.5)
+  fitconnect_cli_test(cli_sample_seed_first ARGS ${SEED_ARGS}|--seed|7|-o|${S}/seed_a.xy|--truth|${S}/seed_a.json
+    STDERR "sampled 330 points \\(30 outliers\\) from ellipse \\(1 curve\\) into .*seed_a.xy, truth in .*seed_a.json"
+    SETUP cli_sample_seed)
+  fitconnect_cli_test(cli_sample_seed_same ARGS ${SEED_ARGS}|--seed|7|-o|${S}/seed_b.xy|--truth|${S}/seed_b.json
+    SAME "${S}/seed_a.xy|${S}/seed_b.xy|${S}/seed_a.json|${S}/seed_b.json" REQUIRES cli_sample_seed)
+  fitconnect_cli_test(cli_sample_seed_other ARGS ${SEED_ARGS}|--seed|8|-o|${S}/seed_c.xy
+    DIFFERENT "${S}/seed_a.xy|${S}/seed_c.xy" REQUIRES cli_sample_seed)
+  # The same for ε-sampling of a shared SVG with noise relative to lfs (skipped without the data).
+  if(EXISTS ${FITCONNECT_DATA_DIR}/svg/blob2.svg)
+    set(SVG_ARGS sample|svg|${FITCONNECT_DATA_DIR}/svg/blob2.svg|--eps|0.3|--noise|1/3lfs|--seed|3)
+    fitconnect_cli_test(cli_sample_svg_first ARGS ${SVG_ARGS}|-o|${S}/svg_a.xy|--truth|${S}/svg_a.json
+      STDERR "from svg \\(1 curve\\)" SETUP cli_sample_svg)
+    fitconnect_cli_test(cli_sample_svg_same ARGS ${SVG_ARGS}|-o|${S}/svg_b.xy|--truth|${S}/svg_b.json
+      SAME "${S}/svg_a.xy|${S}/svg_b.xy|${S}/svg_a.json|${S}/svg_b.json" REQUIRES cli_sample_svg)
+  endif()
+  fitconnect_cli_test(cli_sample_stdout ARGS sample|rectangle|--count|4|--ordered|-o|-
+    STDOUT "^-1 -0\\.5\n[-0-9.e]+ [-0-9.e]+\n[-0-9.e]+ [-0-9.e]+\n[-0-9.e]+ [-0-9.e]+\n$" QUIET)
+
+  # sample -> reconstruct -> eval on a clean circle: one closed curve, coverage ~1.
+  fitconnect_cli_test(cli_pipeline_sample ARGS sample|circle|--count|200|-o|${S}/clean.xy|--truth|${S}/clean_truth.json
+    STDERR "sampled 200 points \\(0 outliers\\) from circle" SETUP cli_pipeline_sample)
+  fitconnect_cli_test(cli_pipeline_reconstruct ARGS reconstruct|${S}/clean.xy|-o|${S}/clean_out.json
+    STDOUT "200 points -> 1 curve \\(1 closed, 0 open\\)" REQUIRES cli_pipeline_sample SETUP cli_pipeline_result)
+  fitconnect_cli_test(cli_pipeline_eval_json ARGS eval|${S}/clean_out.json|--truth|${S}/clean_truth.json|--json
+    STDOUT "\"closed_agreements\": 1,.*\"coverage\": (1\\.0|0\\.99[0-9]*),.*\"matched_truth\": 1,.*\"output_curves\": 1,.*\"precision\": (1\\.0|0\\.99[0-9]*),"
+    REQUIRES cli_pipeline_result)
+  fitconnect_cli_test(cli_pipeline_eval_text ARGS eval|${S}/clean_out.json|--truth|${S}/clean_truth.json
+    STDOUT "curves: +1 found, 1 true, 1 matched.*manifold: +yes.*coverage: +(1|0\\.99[0-9]*)\n.*Table 2 \\(circle\\): +max 0\\.00"
+    REQUIRES cli_pipeline_result)
+
+  # eval: bad usage and unreadable files exit 2.
+  fitconnect_cli_test(cli_eval_needs_truth ARGS eval|${S}/clean_out.json CODE 2 STDERR "--truth is required")
+  fitconnect_cli_test(cli_eval_missing_result ARGS eval|${S}/no_such.json|--truth|${S}/clean_truth.json CODE 2
+    STDERR "no_such.json" REQUIRES cli_pipeline_sample)
+  fitconnect_cli_test(cli_eval_missing_truth ARGS eval|${S}/clean_out.json|--truth|${S}/no_such.json CODE 2
+    STDERR "no_such.json: cannot open truth file" REQUIRES cli_pipeline_result)
+  fitconnect_cli_test(cli_eval_result_as_truth ARGS eval|${S}/clean_out.json|--truth|${S}/clean_out.json CODE 2
+    STDERR "clean_out.json: not a fitconnect truth file" REQUIRES cli_pipeline_result)
+  fitconnect_cli_test(cli_eval_truth_as_result ARGS eval|${S}/clean_truth.json|--truth|${S}/clean_truth.json CODE 2
+    STDERR "clean_truth.json" REQUIRES cli_pipeline_result)
+  fitconnect_cli_test(cli_eval_bad_tolerance ARGS eval|${S}/clean_out.json|--truth|${S}/clean_truth.json|--tolerance|0
+    CODE 2 STDERR "--tolerance" REQUIRES cli_pipeline_result)
+endif()

@@ -2,8 +2,11 @@
 # check program. Used by the CLI smoke tests in tests/CMakeLists.txt:
 #   cmake -DEXE=fitconnect -DARGS="reconstruct|in.xy" [-DEXPECT_CODE=2] [-DSTDOUT_REGEX=...]
 #         [-DSTDERR_REGEX=...] [-DSTDERR_EMPTY=1] [-DSTDIN_FILE=...] [-DSTDOUT_FILE=...]
-#         [-DCHECK="prog|arg|..."] -P run_cli.cmake
+#         [-DCHECK="prog|arg|..."] [-DSAME="a|b"] [-DDIFFERENT="a|b"] -P run_cli.cmake
+# SAME / DIFFERENT: pairs of files "a1|b1|a2|b2..." compared byte for byte (cmake -E compare_files)
+# after the command ran; SAME needs every pair identical, DIFFERENT every pair to differ.
 # Arguments are separated by "|" so that paths and regexes pass through ctest unchanged.
+cmake_policy(SET CMP0054 NEW)  # "SAME" below is a string, not the variable SAME
 if(NOT DEFINED EXPECT_CODE)
   set(EXPECT_CODE 0)
 endif()
@@ -37,4 +40,23 @@ if(DEFINED CHECK)
     message(FATAL_ERROR "check failed: ${check_list}\n${cout}${cerr}\n${report}")
   endif()
 endif()
+foreach(mode SAME DIFFERENT)
+  if(DEFINED ${mode})
+    string(REPLACE "|" ";" files "${${mode}}")
+    list(LENGTH files n)
+    math(EXPR last "${n} - 1")
+    foreach(i RANGE 0 ${last} 2)
+      math(EXPR j "${i} + 1")
+      list(GET files ${i} a)
+      list(GET files ${j} b)
+      # compare_files: 0 identical, 1 different, 2 a file is missing.
+      execute_process(COMMAND "${CMAKE_COMMAND}" -E compare_files "${a}" "${b}" RESULT_VARIABLE differ)
+      if(mode STREQUAL "SAME" AND NOT differ EQUAL 0)
+        message(FATAL_ERROR "files differ (or are missing): ${a} ${b}\n${report}")
+      elseif(mode STREQUAL "DIFFERENT" AND NOT differ EQUAL 1)
+        message(FATAL_ERROR "files are identical (or missing): ${a} ${b}\n${report}")
+      endif()
+    endforeach()
+  endif()
+endforeach()
 message(STATUS "ok: ${EXE} ${arg_list}")
