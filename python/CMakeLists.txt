@@ -12,6 +12,13 @@ pybind11_add_module(fitconnect_python MODULE src/module.cpp)
 set_target_properties(fitconnect_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY $<1:${_package_dir}>)
 target_link_libraries(fitconnect_python PRIVATE fitconnect fitconnect_warnings)
+# render() needs the cairo renderer; without it fitconnect.render raises a clear error.
+if(TARGET fitconnect_render)
+  target_link_libraries(fitconnect_python PRIVATE fitconnect_render)
+  target_compile_definitions(fitconnect_python PRIVATE FITCONNECT_PYTHON_RENDER=1)
+else()
+  target_compile_definitions(fitconnect_python PRIVATE FITCONNECT_PYTHON_RENDER=0)
+endif()
 
 # The pure-Python files are copied at build time, so an edit shows up after the next build.
 set(_python_files __init__.py __init__.pyi _core.pyi py.typed)
@@ -30,9 +37,11 @@ add_dependencies(fitconnect_python fitconnect_python_files)
 if(FITCONNECT_BUILD_TESTS)
   # One ctest entry per pytest file. Any non-zero pytest exit fails the entry, including 5 ("no
   # tests collected"); tests/conftest.py also fails a run in which every test was skipped.
-  set(_test_files test_reconstruct.py test_errors.py test_io.py test_package.py test_example.py)
+  set(_test_files test_reconstruct.py test_errors.py test_io.py test_package.py test_example.py
+      test_toolkit.py test_render.py)
   set(_env PYTHONPATH=${FITCONNECT_PYTHON_DIR} PYTHONDONTWRITEBYTECODE=1 MPLBACKEND=Agg
-      FITCONNECT_EXAMPLES_DIR=${PROJECT_SOURCE_DIR}/examples/python)
+      FITCONNECT_EXAMPLES_DIR=${PROJECT_SOURCE_DIR}/examples/python
+      FITCONNECT_DATA_DIR=${FITCONNECT_DATA_DIR})
   if(TARGET fitconnect_cli)
     list(APPEND _env FITCONNECT_CLI=$<TARGET_FILE:fitconnect_cli>)
   endif()

@@ -21,25 +21,37 @@ read in place, never copied), and the computation runs with the GIL released.
 from __future__ import annotations
 
 import enum
+import json
+import math
+import numbers
 import os
-from typing import Any, Union
+from typing import Any, Iterable, Sequence, Union
 
 import numpy as np
 
 from . import _core
-from ._core import Curve, Result
+from ._core import Curve, Result, Sampling, Truth
 
 __version__: str = _core.__version__
 
 __all__ = [
     "Curve",
     "FORMATS",
+    "LAYERS",
     "METHODS",
     "Result",
+    "SHAPES",
     "SampleClass",
+    "Sampling",
+    "Truth",
     "__version__",
+    "circle_errors",
+    "evaluate",
     "read_points",
+    "read_truth",
     "reconstruct",
+    "render",
+    "sample",
     "write",
 ]
 
@@ -206,5 +218,363 @@ def write(
     _core.write(result, path, format, bool(details))
 
 
-# The toolkit (sample, evaluate) and render() go here once their C++ modules land, in the same
-# pattern: check the arguments in Python, compute in _core with the GIL released.
+# ---- toolkit: synthetic inputs with a known truth, scoring, pictures -----------------------------
+# Same pattern as above: the arguments are checked here, _core computes with the GIL released.
+
+#: The shapes sample() knows (svg and polyline read a file).
+SHAPES: tuple[str, ...] = (
+    "circle", "ellipse", "rectangle", "rhombus", "sine", "spiral", "svg", "polyline",
+)
+_NOISE_MODELS = ("paper", "gauss")
+_NOISE_PROFILES = ("uniform", "varying")
+_COLOR_BY = ("curve", "closure")
+_IMAGE_FORMATS = ("png", "svg", "pdf")
+
+#: The picture layers render() can draw (``layers=``); "all" and "default" are shorthands.
+LAYERS: tuple[str, ...] = tuple(_core.LAYER_NAMES.split(",")) if _core.LAYER_NAMES else ()
+
+
+def _number(value: Any, name: str, *, minimum: float | None = None, positive: bool = False,
+            maximum: float | None = None) -> float:
+    """`value` as a finite float within bounds; TypeError / ValueError naming `name` otherwise."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name} must be a real number, got {type(value).__name__}")
+    value = float(value)
+    if not math.isfinite(value):
+        raise ValueError(f"{name} must be finite, got {value}")
+    if positive and value <= 0:
+        raise ValueError(f"{name} must be positive, got {value}")
+    if minimum is not None and value < minimum:
+        raise ValueError(f"{name} must be >= {minimum}, got {value}")
+    if maximum is not None and value > maximum:
+        raise ValueError(f"{name} must be <= {maximum}, got {value}")
+    return value
+
+
+def _integer(value: Any, name: str, *, minimum: int = 0, maximum: int = 2**64 - 1) -> int:
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral):
+        raise TypeError(f"{name} must be an int, got {type(value).__name__}")
+    value = int(value)
+    if not minimum <= value <= maximum:
+        raise ValueError(f"{name} must be in [{minimum}, {maximum}], got {value}")
+    return value
+
+
+def _pair(value: Any, name: str, *, positive: bool = False) -> tuple[float, float]:
+    try:
+        a, b = value
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be a pair of numbers (x, y), got {value!r}") from None
+    return (_number(a, f"{name}[0]", positive=positive), _number(b, f"{name}[1]", positive=positive))
+
+
+def _amount(value: Any, name: str) -> str:
+    """A length for the core: a number (absolute) or a str such as "0.01diag", "1/3lfs"."""
+    if isinstance(value, str):
+        if not value.strip():
+            raise ValueError(f"{name} is empty")
+        return value.strip()  # the core parses it and names the problem
+    return repr(_number(value, name, minimum=0.0))
+
+
+def _choice(value: Any, name: str, choices: Sequence[str]) -> str:
+    if not isinstance(value, str):
+        raise TypeError(f"{name} must be a str, one of {tuple(choices)}, got {type(value).__name__}")
+    if value not in choices:
+        raise ValueError(f"unknown {name} {value!r}; expected one of {tuple(choices)}")
+    return value
+
+
+def sample(
+    shape: str,
+    file: PathLike | None = None,
+    *,
+    count: int | None = None,
+    spacing: float | str | None = None,
+    eps: float | None = None,
+    jitter: float = 0.0,
+    noise: float | str = 0.0,
+    noise_model: str = "paper",
+    noise_profile: str = "uniform",
+    outliers: float = 0.0,
+    seed: int = 1,
+    ordered: bool = False,
+    center: tuple[float, float] = (0.0, 0.0),
+    radius: float = 1.0,
+    semi_axes: tuple[float, float] = (1.0, 0.5),
+    size: tuple[float, float] = (2.0, 1.0),
+    amplitude: float = 0.1,
+    periods: float = 5.0,
+    turns: float = 2.0,
+) -> Sampling:
+    """Samples a shape with a known truth (the library behind ``fitconnect sample``).
+
+    Args:
+        shape: one of SHAPES: ``circle``, ``ellipse``, ``rectangle`` (sharp corners),
+            ``rhombus``, ``sine`` (amplitude growing along x, paper Fig. 17), ``spiral`` (open),
+            ``svg`` (every path of ``file``) or ``polyline`` (the curves of a truth file).
+        file: the SVG file (svg) or truth file (polyline); not allowed for the other shapes.
+        count: number of samples, uniform in arc length (the default, 100, when none of
+            count, spacing and eps is given).
+        spacing: arc-length spacing at most this: a number, or relative as ``"0.01diag"``.
+        eps: ε-sampling: neighbouring samples at most eps times the local feature size apart.
+        jitter: moves each sample along the curve by up to ±jitter/2 of its gap (0..1).
+        noise: magnitude δ: a number (absolute) or ``"0.01diag"``, ``"0.33lfs"``, ``"1/3lfs"``.
+        noise_model: ``"paper"`` (length uniform in [0, δ] along a random direction) or
+            ``"gauss"`` (standard deviation δ per coordinate).
+        noise_profile: ``"uniform"`` or ``"varying"`` (the paper's circles: 0 at top and bottom,
+            δ at the sides).
+        outliers: add this fraction of points, uniform in the truth's bounding box.
+        seed: random seed; the same seed gives the same points on every platform.
+        ordered: keep the points in curve order (outliers last) instead of shuffling them.
+        center, radius, semi_axes, size, amplitude, periods, turns: shape parameters, as the
+            CLI's options of the same names (docs/toolkit.md).
+
+    Returns:
+        A Sampling: ``points`` (N, 2), ``curve`` (truth curve of each point, -1 for outliers),
+        ``outliers`` and ``truth`` (a Truth for evaluate(), render() and ``Truth.write()``).
+
+    Raises:
+        TypeError: an argument has the wrong type.
+        ValueError: unknown shape or option value, several of count/spacing/eps, a negative or
+            non-finite number, a malformed file.
+        OSError: the file cannot be read.
+    """
+    shape = _choice(shape, "shape", SHAPES)
+    needs_file = shape in ("svg", "polyline")
+    if needs_file and file is None:
+        raise ValueError(f"shape {shape!r} needs a file: fitconnect.sample({shape!r}, 'FILE', ...)")
+    if not needs_file and file is not None:
+        raise ValueError(f"shape {shape!r} takes no file (got {file!r})")
+    modes = [name for name, v in (("count", count), ("spacing", spacing), ("eps", eps)) if v is not None]
+    if len(modes) > 1:
+        raise ValueError(f"give only one of count, spacing and eps (got {', '.join(modes)})")
+    params: dict[str, Any] = {
+        "jitter": _number(jitter, "jitter", minimum=0.0, maximum=1.0),
+        "noise": _amount(noise, "noise"),
+        "noise_model": _choice(noise_model, "noise_model", _NOISE_MODELS),
+        "noise_profile": _choice(noise_profile, "noise_profile", _NOISE_PROFILES),
+        "outliers": _number(outliers, "outliers", minimum=0.0),
+        "seed": _integer(seed, "seed"),
+        "center": _pair(center, "center"),
+        "radius": _number(radius, "radius", positive=True),
+        "semi_axes": _pair(semi_axes, "semi_axes", positive=True),
+        "size": _pair(size, "size", positive=True),
+        "amplitude": _number(amplitude, "amplitude"),
+        "periods": _number(periods, "periods", positive=True),
+        "turns": _number(turns, "turns", positive=True),
+    }
+    if not isinstance(ordered, (bool, np.bool_)):
+        raise TypeError(f"ordered must be a bool, got {type(ordered).__name__}")
+    params["ordered"] = bool(ordered)
+    if file is not None:
+        params["file"] = _as_path(file, "file")
+    if count is not None:
+        params["count"] = _integer(count, "count", minimum=1, maximum=50_000_000)
+    if spacing is not None:
+        params["spacing"] = _amount(spacing, "spacing")
+    if eps is not None:
+        params["eps"] = _number(eps, "eps", positive=True)
+    return _core.sample(shape, params)
+
+
+def read_truth(path: PathLike) -> Truth:
+    """Reads a truth file written by ``fitconnect sample --truth`` or ``Truth.write()``.
+
+    Raises:
+        OSError: the file cannot be read.
+        ValueError: it is not a valid truth file (the message names the file and the problem).
+    """
+    return _core.read_truth(_as_path(path))
+
+
+def _truth_write(self: Truth, path: PathLike) -> None:
+    """Writes the truth file (JSON, docs/toolkit.md), completely or not at all.
+
+    The bytes are those of ``fitconnect sample ... --truth FILE`` for the same sampling.
+
+    Raises:
+        OSError: the folder does not exist or the write fails.
+    """
+    self._write(_as_path(path))
+
+
+Truth.write = _truth_write  # type: ignore[attr-defined]
+
+
+def _as_truth(truth: Any, closed: Any, name: str = "truth") -> tuple[list[np.ndarray], list[bool]]:
+    """Truth polylines and closed flags from a Truth, a Sampling, a truth-file path or arrays."""
+    if isinstance(truth, Sampling):
+        truth = truth.truth
+    if isinstance(truth, (str, os.PathLike)):
+        truth = read_truth(truth)
+    if isinstance(truth, Truth):
+        if closed is not None:
+            raise ValueError(f"closed= is only for a {name} given as arrays; a Truth has its own flags")
+        return list(truth.curves), list(truth.closed)
+    if isinstance(truth, np.ndarray) and truth.ndim == 2:
+        truth = [truth]  # one polyline
+    if not isinstance(truth, (list, tuple)):
+        raise TypeError(
+            f"{name} must be a Truth, a Sampling, a truth-file path, or a list of (M, 2) arrays, "
+            f"got {type(truth).__name__}"
+        )
+    if len(truth) == 0:
+        raise ValueError(f"{name} has no curve")
+    curves = []
+    for k, curve in enumerate(truth):
+        array = _as_points(curve, f"{name}[{k}]")
+        if array.shape[0] < 2:
+            raise ValueError(f"{name}[{k}] has {array.shape[0]} point; a curve needs at least 2")
+        if not np.isfinite(array).all():
+            raise ValueError(f"{name}[{k}] holds a NaN or infinite coordinate")
+        curves.append(array)
+    if closed is None:
+        closed = False
+    if isinstance(closed, (bool, np.bool_)):
+        flags = [bool(closed)] * len(curves)
+    else:
+        flags = list(closed)
+        if len(flags) != len(curves) or not all(isinstance(f, (bool, np.bool_)) for f in flags):
+            raise ValueError(f"closed must be a bool or one bool per curve ({len(curves)}), got {closed!r}")
+        flags = [bool(f) for f in flags]
+    return curves, flags
+
+
+def evaluate(
+    result: Result,
+    truth: Any,
+    *,
+    closed: bool | Sequence[bool] | None = None,
+    tolerance: float | None = None,
+    tolerance_fraction: float = 0.01,
+    step: float | None = None,
+) -> dict[str, Any]:
+    """Scores a reconstruction against a ground truth (the library behind ``fitconnect eval``).
+
+    Args:
+        result: what reconstruct() returned. Curves are scored at their output positions
+            (``Curve.points``).
+        truth: a Truth (``sample(...).truth``, read_truth()), a Sampling, the path of a truth
+            file, or the truth polylines as a list of (M, 2) arrays (or one (M, 2) array).
+        closed: for polylines given as arrays: whether they are closed (one bool for all, or
+            one per curve; default open).
+        tolerance: distance within which output and truth agree (coverage, precision,
+            matching); default ``tolerance_fraction`` times the truth's bounding-box diagonal.
+        tolerance_fraction: see tolerance (default 0.01).
+        step: sampling step along curves; default tolerance / 4.
+
+    Returns:
+        A dict with the fields of ``fitconnect eval --json`` (docs/toolkit.md): ``coverage``,
+        ``precision``, ``hausdorff``, ``output_to_truth`` (max, mean, rms), ``truth_to_output_max``,
+        ``truth_curves``, ``output_curves``, ``matched_truth``, ``closed_agreements``,
+        ``manifold``, ``matches`` (one per truth curve), ``tolerance``, ``step``, ...
+
+    Raises:
+        TypeError, ValueError: bad arguments or truth; OSError: a truth file cannot be read.
+    """
+    if not isinstance(result, Result):
+        raise TypeError(f"result must be a fitconnect.Result, got {type(result).__name__}")
+    curves, flags = _as_truth(truth, closed)
+    tol = 0.0 if tolerance is None else _number(tolerance, "tolerance", positive=True)
+    frac = _number(tolerance_fraction, "tolerance_fraction", positive=True)
+    st = 0.0 if step is None else _number(step, "step", positive=True)
+    return json.loads(_core.evaluate(result, curves, flags, tol, frac, st))
+
+
+def circle_errors(
+    result: Result,
+    center: tuple[float, float] = (0.0, 0.0),
+    radius: float = 1.0,
+    *,
+    step: float = 0.01,
+) -> dict[str, Any]:
+    """The paper's Table 2 measures against an analytic circle, d = | |p - center| - radius |.
+
+    Returns:
+        A dict: ``input`` (max, mean, rms, count over the input samples), ``output`` (the same
+        over the output polygon, each edge sampled every ``step`` with its far end excluded),
+        ``output_exact_max`` (exact largest distance of the polygon) and
+        ``circle_to_output_max`` (the reverse direction, the circle sampled every ``step``).
+    """
+    if not isinstance(result, Result):
+        raise TypeError(f"result must be a fitconnect.Result, got {type(result).__name__}")
+    cx, cy = _pair(center, "center")
+    r = _number(radius, "radius", positive=True)
+    return _core.circle_errors(result, result.input_points, cx, cy, r,
+                               _number(step, "step", positive=True))
+
+
+def render(
+    result: Result,
+    path: PathLike | None = None,
+    *,
+    format: str | None = None,
+    size: int = 800,
+    layers: str | Iterable[str] | None = None,
+    color_by: str = "curve",
+    truth: Any = None,
+    truth_closed: bool | Sequence[bool] | None = None,
+    caption: str = "",
+    margin: float = 0.05,
+) -> bytes | None:
+    """Draws a reconstruction (input samples, curves, fits, noise bands, truth) with cairo.
+
+    Args:
+        result: what reconstruct() returned (its input points are drawn too).
+        path: the picture file, format from its extension (.png, .svg, .pdf), written completely
+            or not at all. Without a path the image is returned as bytes.
+        format: ``"png"``, ``"svg"`` or ``"pdf"`` when no path is given (default png).
+        size: length of the picture's longer side in pixels (PNG) or points (SVG, PDF), 16..20000.
+        layers: the layers to draw, a comma-separated str or a list of names from LAYERS
+            (``"all"``, ``"default"`` allowed); default: points, curves, features, truth,
+            legend, caption.
+        color_by: ``"curve"`` (one colour per curve) or ``"closure"`` (closed blue, open orange).
+        truth: ground truth to draw (layer ``truth``): as for evaluate().
+        truth_closed: closed flags when truth is given as arrays.
+        caption: caption text; counts and time are appended.
+        margin: blank border as a fraction of size, in [0, 0.4).
+
+    Returns:
+        None when written to ``path``, else the image file's bytes.
+
+    Raises:
+        TypeError, ValueError: bad arguments (unknown layer, size out of range, extension);
+        OSError: the write fails; RuntimeError: fitconnect was built without cairo.
+    """
+    if not _core.HAS_RENDER:
+        raise RuntimeError("fitconnect was built without the renderer (cairo); rebuild with "
+                           "FITCONNECT_BUILD_RENDER=ON and libcairo2-dev installed")
+    if not isinstance(result, Result):
+        raise TypeError(f"result must be a fitconnect.Result, got {type(result).__name__}")
+    if path is not None:
+        path = _as_path(path)
+        if format is not None:
+            raise ValueError("give path or format, not both (a path's extension is its format)")
+    elif format is not None:
+        format = _choice(format, "format", _IMAGE_FORMATS)
+    params: dict[str, Any] = {
+        "size": _integer(size, "size", minimum=16, maximum=20000),
+        "margin": _number(margin, "margin", minimum=0.0),
+        "color_by": _choice(color_by, "color_by", _COLOR_BY),
+    }
+    if params["margin"] >= 0.4:
+        raise ValueError(f"margin must be in [0, 0.4), got {params['margin']}")
+    if not isinstance(caption, str):
+        raise TypeError(f"caption must be a str, got {type(caption).__name__}")
+    params["caption"] = caption
+    if layers is not None:
+        names = layers.split(",") if isinstance(layers, str) else list(layers)
+        for name in names:
+            if not isinstance(name, str):
+                raise TypeError(f"layers must be names (str), got {type(name).__name__}")
+            if name.strip() not in LAYERS:
+                raise ValueError(f"unknown layer {name!r}; expected some of {LAYERS}")
+        params["layers"] = ",".join(n.strip() for n in names)
+    curves: list[np.ndarray] = []
+    flags: list[bool] = []
+    if truth is not None:
+        curves, flags = _as_truth(truth, truth_closed)
+    elif truth_closed is not None:
+        raise ValueError("truth_closed needs truth")
+    return _core.render(result, path, format, params, curves, flags)

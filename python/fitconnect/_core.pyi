@@ -1,5 +1,6 @@
 """Type stubs of the compiled module fitconnect._core (use the fitconnect package instead)."""
 
+import os
 from typing import Any
 
 import numpy as np
@@ -7,6 +8,8 @@ import numpy.typing as npt
 
 __version__: str
 SAMPLE_CLASS_NAMES: tuple[str, ...]
+HAS_RENDER: bool
+LAYER_NAMES: str
 
 class Curve:
     """One reconstructed curve: an ordered path (open) or cycle (closed) through input samples."""
@@ -79,3 +82,75 @@ def read_points(path: str) -> npt.NDArray[np.float64]:
 
 def write(result: Result, path: str, format: str | None, details: bool) -> None:
     """Unchecked core call behind fitconnect.write()."""
+
+class Truth:
+    """A ground truth: dense polylines with closed flags, and how its samples were made."""
+
+    @property
+    def curves(self) -> list[npt.NDArray[np.float64]]:
+        """The dense ground-truth polylines, each of shape (M, 2), read-only."""
+    @property
+    def closed(self) -> list[bool]:
+        """closed[i]: curve i is closed."""
+    @property
+    def circle(self) -> tuple[tuple[float, float], float] | None:
+        """((cx, cy), r) for an analytic circle, else None."""
+    @property
+    def shape(self) -> str:
+        """The shape's name."""
+    @property
+    def seed(self) -> int:
+        """The sampling seed."""
+    def to_json(self) -> str:
+        """The truth file's JSON text."""
+    def write(self, path: str | os.PathLike[str]) -> None:
+        """Writes the truth file, completely or not at all (added by the fitconnect package)."""
+
+class Sampling:
+    """Points sampled from a shape with a known truth."""
+
+    @property
+    def points(self) -> npt.NDArray[np.float64]:
+        """The sampled points, shape (N, 2), read-only."""
+    @property
+    def curve(self) -> npt.NDArray[np.int64]:
+        """Truth curve of each point, -1 for an outlier, shape (N,)."""
+    @property
+    def outliers(self) -> int:
+        """How many of the points are outliers."""
+    @property
+    def truth(self) -> Truth:
+        """The Truth the points were sampled from."""
+    def __len__(self) -> int:
+        """The number of points."""
+
+def sample(shape: str, params: dict[str, Any]) -> Sampling:
+    """Unchecked core call behind fitconnect.sample()."""
+
+def read_truth(path: str) -> Truth:
+    """Unchecked core call behind fitconnect.read_truth()."""
+
+def evaluate(
+    result: Result,
+    curves: list[npt.NDArray[np.float64]],
+    closed: list[bool],
+    tolerance: float,
+    tolerance_fraction: float,
+    step: float,
+) -> str:
+    """Unchecked core call behind fitconnect.evaluate(): the evaluation as JSON text."""
+
+def circle_errors(
+    result: Result, input: npt.NDArray[np.float64], cx: float, cy: float, radius: float, step: float
+) -> dict[str, Any]:
+    """Unchecked core call behind fitconnect.circle_errors()."""
+
+def render(
+    result: Result,
+    path: str | None,
+    format: str | None,
+    params: dict[str, Any],
+    truth: list[npt.NDArray[np.float64]],
+    truth_closed: list[bool],
+) -> bytes | None:
+    """Unchecked core call behind fitconnect.render() (present when HAS_RENDER)."""

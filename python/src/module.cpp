@@ -20,6 +20,11 @@
 
 #include "fitconnect/fitconnect.h"
 #include "fitconnect/io.h"
+#include "fitconnect/metrics.h"
+#include "fitconnect/sample.h"
+#if FITCONNECT_PYTHON_RENDER
+#include "fitconnect/render.h"
+#endif
 
 namespace py = pybind11;
 
@@ -136,6 +141,159 @@ py::dict stats_dict(const Stats& s) {
   return d;
 }
 
+// ---- toolkit: sample, truth files, evaluate ------------------------------------------------------
+
+/// A ground truth with how it was sampled (what a truth file holds).
+struct PyTruth {
+  TruthFile file;
+};
+
+/// Sampled points, their provenance, and the truth they came from.
+struct PySampling {
+  SampleSet set;
+  PyTruth truth;
+};
+
+/// Reads a Python dict value with a default.
+template <class T>
+T get_or(const py::dict& d, const char* key, T fallback) {
+  return d.contains(key) ? d[key].cast<T>() : fallback;
+}
+
+PySampling run_sample(const std::string& shape, const py::dict& p) {
+  ShapeSpec spec;
+  spec.kind = parse_shape(shape);
+  if (p.contains("file") && !p["file"].is_none()) spec.file = p["file"].cast<std::string>();
+  const auto center = get_or<std::pair<double, double>>(p, "center", {0.0, 0.0});
+  spec.center = {center.first, center.second};
+  spec.radius = get_or(p, "radius", spec.radius);
+  const auto axes = get_or<std::pair<double, double>>(p, "semi_axes", {spec.a, spec.b});
+  spec.a = axes.first, spec.b = axes.second;
+  const auto size = get_or<std::pair<double, double>>(p, "size", {spec.width, spec.height});
+  spec.width = size.first, spec.height = size.second;
+  spec.amplitude = get_or(p, "amplitude", spec.amplitude);
+  spec.periods = get_or(p, "periods", spec.periods);
+  spec.turns = get_or(p, "turns", spec.turns);
+
+  SampleOptions o;
+  o.count = get_or<std::size_t>(p, "count", 0);
+  if (p.contains("spacing") && !p["spacing"].is_none())
+    o.spacing = parse_amount(p["spacing"].cast<std::string>());
+  o.eps = get_or(p, "eps", 0.0);
+  o.jitter = get_or(p, "jitter", 0.0);
+  o.noise = parse_amount(get_or<std::string>(p, "noise", "0"));
+  o.noise_model = get_or<std::string>(p, "noise_model", "paper") == "gauss" ? NoiseModel::gauss
+                                                                            : NoiseModel::paper;
+  o.noise_profile = get_or<std::string>(p, "noise_profile", "uniform") == "varying"
+                        ? NoiseProfile::varying
+                        : NoiseProfile::uniform;
+  o.outliers = get_or(p, "outliers", 0.0);
+  o.seed = get_or<std::uint64_t>(p, "seed", 1);
+  o.ordered = get_or(p, "ordered", false);
+
+  PySampling out;
+  {
+    py::gil_scoped_release release;
+    out.truth.file.shape = spec;
+    out.truth.file.truth = make_shape(spec);
+    out.truth.file.sampling = o;
+    out.set = sample_truth(out.truth.file.truth, o);
+  }
+  out.truth.file.points = out.set.points.size();
+  out.truth.file.outliers = out.set.outliers;
+  return out;
+}
+
+PyTruth run_read_truth(const std::string& path) {
+  py::gil_scoped_release release;
+  return PyTruth{read_truth(std::filesystem::path(path))};
+}
+
+/// Truth polylines from (M, 2) C-contiguous float64 arrays and closed flags (checked in Python).
+std::vector<Polyline> polylines(const std::vector<PointArray>& curves, const std::vector<bool>& closed) {
+  if (curves.size() != closed.size()) throw InvalidInput("truth: one closed flag per curve");
+  std::vector<Polyline> out(curves.size());
+  for (std::size_t k = 0; k < curves.size(); ++k) {
+    const PointArray& a = curves[k];
+    if (a.ndim() != 2 || a.shape(1) != 2) throw InvalidInput("truth curves must have shape (M, 2)");
+    const auto* p = reinterpret_cast<const Point*>(a.data());
+    out[k].points.assign(p, p + a.shape(0));
+    out[k].closed = closed[k];
+  }
+  return out;
+}
+
+std::string run_evaluate(const PyResult& r, const std::vector<PointArray>& curves,
+                         const std::vector<bool>& closed, double tolerance,
+                         double tolerance_fraction, double step) {
+  const std::vector<Polyline> truth = polylines(curves, closed);
+  EvalOptions o;
+  o.tolerance = tolerance;
+  o.tolerance_fraction = tolerance_fraction;
+  o.step = step;
+  py::gil_scoped_release release;
+  return to_json(evaluate(r.result, truth, o));
+}
+
+/// The paper's Table 2 measures (ALGORITHM.md §8) against an analytic circle.
+py::dict run_circle_errors(const PyResult& r, const PointArray& input, double cx, double cy,
+                           double radius, double step) {
+  const std::span<const Point> in(reinterpret_cast<const Point*>(input.data()),
+                                  static_cast<std::size_t>(input.shape(0)));
+  auto stats = [](const ErrorStats& e) {
+    py::dict d;
+    d["max"] = e.max;
+    d["mean"] = e.mean;
+    d["rms"] = e.rms;
+    d["count"] = e.count;
+    return d;
+  };
+  py::dict d;
+  d["input"] = stats(circle_error(in, {cx, cy}, radius));
+  d["output"] = stats(curve_circle_error(r.result.curves, {cx, cy}, radius, step));
+  d["output_exact_max"] = curve_circle_exact_max(r.result.curves, {cx, cy}, radius);
+  d["circle_to_output_max"] = circle_to_curves_max(r.result.curves, {cx, cy}, radius, step);
+  return d;
+}
+
+#if FITCONNECT_PYTHON_RENDER
+RenderOptions render_options(const py::dict& p, const std::vector<PointArray>& truth,
+                             const std::vector<bool>& truth_closed) {
+  RenderOptions o;
+  o.size = get_or(p, "size", o.size);
+  o.margin = get_or(p, "margin", o.margin);
+  if (p.contains("layers") && !p["layers"].is_none()) o.layers = parse_layers(p["layers"].cast<std::string>());
+  o.coloring = get_or<std::string>(p, "color_by", "curve") == "closure" ? CurveColoring::by_closure
+                                                                        : CurveColoring::per_curve;
+  o.caption = get_or<std::string>(p, "caption", "");
+  o.fit_arc_extend = get_or(p, "fit_arc_extend", o.fit_arc_extend);
+  for (const auto& line : polylines(truth, truth_closed)) o.truth.push_back(line.points);
+  o.truth_closed = truth_closed;
+  return o;
+}
+
+/// Renders to a file (path given) or returns the image bytes (format given).
+py::object run_render(const PyResult& r, const std::optional<std::string>& path,
+                      const std::optional<std::string>& format, const py::dict& p,
+                      const std::vector<PointArray>& truth, const std::vector<bool>& truth_closed) {
+  const RenderOptions o = render_options(p, truth, truth_closed);
+  const std::span<const Point> input(reinterpret_cast<const Point*>(r.input.data()),
+                                     static_cast<std::size_t>(r.input.shape(0)));
+  if (path) {
+    py::gil_scoped_release release;
+    render(std::filesystem::path(*path), input, r.result, o);
+    return py::none();
+  }
+  const ImageFormat f = image_format_from_path("x." + format.value_or("png"));
+  std::string bytes;
+  {
+    py::gil_scoped_release release;
+    bytes = render_to_string(input, r.result, f, o);
+  }
+  return py::bytes(bytes);
+}
+#endif
+
 void translate_exceptions() {
   // Registered last, so tried first; anything else falls through to pybind11's defaults.
   py::register_exception_translator([](std::exception_ptr p) {
@@ -151,6 +309,114 @@ void translate_exceptions() {
                        e.what()).c_str());
     }
   });
+}
+
+/// The toolkit (sample.h, metrics.h) and, when built, the renderer (render.h).
+void bind_toolkit(py::module_& m) {
+  py::class_<PyTruth>(m, "Truth",
+                      "A ground truth: dense polylines with closed flags (what `fitconnect eval` "
+                      "scores against), and how its samples were made. Arrays are read-only.")
+      .def_property_readonly(
+          "curves",
+          [](py::object self) {
+            py::list list;
+            for (const Polyline& c : self.cast<const PyTruth&>().file.truth.curves)
+              list.append(point_view(c.points, self));
+            return list;
+          },
+          "The dense ground-truth polylines, a list of float64 (M, 2) arrays; a closed curve does "
+          "not repeat its first point.")
+      .def_property_readonly(
+          "closed",
+          [](const PyTruth& t) {
+            py::list list;
+            for (const Polyline& c : t.file.truth.curves) list.append(c.closed);
+            return list;
+          },
+          "closed[i]: curve i is closed (its last point joins its first); a list of bool.")
+      .def_property_readonly(
+          "circle",
+          [](const PyTruth& t) -> py::object {
+            if (!t.file.truth.is_circle) return py::none();
+            const Point c = t.file.truth.circle_center;
+            return py::make_tuple(py::make_tuple(c.x, c.y), t.file.truth.circle_radius);
+          },
+          "((cx, cy), r) when the shape is an analytic circle (for the paper's Table 2 "
+          "measures), else None.")
+      .def_property_readonly(
+          "shape", [](const PyTruth& t) { return to_string(t.file.shape.kind); },
+          "The shape's name: circle, ellipse, rectangle, rhombus, sine, spiral, svg or polyline.")
+      .def_property_readonly(
+          "seed", [](const PyTruth& t) { return t.file.sampling.seed; }, "The sampling seed.")
+      .def("to_json", [](const PyTruth& t) { return to_json(t.file); },
+           "to_json() -> str\n\nThe truth file's JSON text, the bytes `fitconnect sample --truth` "
+           "writes (format in docs/toolkit.md).")
+      .def(
+          "_write",
+          [](const PyTruth& t, const std::string& path) {
+            py::gil_scoped_release release;
+            write_truth(std::filesystem::path(path), t.file);
+          },
+          py::arg("path"), "_write(path)\n\nUnchecked core call behind fitconnect.Truth.write().")
+      .def("__repr__", [](const PyTruth& t) {
+        return "<fitconnect.Truth " + to_string(t.file.shape.kind) + ": " +
+               std::to_string(t.file.truth.curves.size()) + " curves>";
+      });
+
+  py::class_<PySampling>(m, "Sampling",
+                         "Points sampled from a shape with a known truth: points, per-point "
+                         "provenance and the Truth. Arrays are read-only.")
+      .def_property_readonly(
+          "points", [](py::object self) { return point_view(self.cast<const PySampling&>().set.points, self); },
+          "The sampled points (with noise and outliers), float64 (N, 2); shuffled unless "
+          "ordered=True.")
+      .def_property_readonly(
+          "curve",
+          [](const PySampling& s) {
+            py::array_t<std::int64_t> a(static_cast<py::ssize_t>(s.set.curve.size()));
+            auto out = a.mutable_unchecked<1>();
+            for (std::size_t i = 0; i < s.set.curve.size(); ++i)
+              out(static_cast<py::ssize_t>(i)) =
+                  s.set.curve[i] == CurveMatch::none ? -1 : std::int64_t{s.set.curve[i]};
+            return read_only(a);
+          },
+          "Per point, the index of the truth curve it was sampled from, or -1 for an outlier; "
+          "int64 (N,).")
+      .def_property_readonly("outliers", [](const PySampling& s) { return s.set.outliers; },
+                             "How many of the points are outliers.")
+      .def_property_readonly(
+          "truth", [](py::object self) { return py::cast(&self.cast<PySampling&>().truth,
+                                                         py::return_value_policy::reference_internal, self); },
+          "The Truth the points were sampled from (evaluate() scores against it).")
+      .def("__len__", [](const PySampling& s) { return s.set.points.size(); }, "The number of points.")
+      .def("__repr__", [](const PySampling& s) {
+        return "<fitconnect.Sampling " + std::to_string(s.set.points.size()) + " points (" +
+               std::to_string(s.set.outliers) + " outliers) from " + to_string(s.truth.file.shape.kind) + ">";
+      });
+
+  m.def("sample", &run_sample, py::arg("shape"), py::arg("params"),
+        "sample(shape, params) -> Sampling\n\nUnchecked core call behind fitconnect.sample().");
+  m.def("read_truth", &run_read_truth, py::arg("path"),
+        "read_truth(path) -> Truth\n\nUnchecked core call behind fitconnect.read_truth().");
+  m.def("evaluate", &run_evaluate, py::arg("result"), py::arg("curves"), py::arg("closed"),
+        py::arg("tolerance"), py::arg("tolerance_fraction"), py::arg("step"),
+        "evaluate(result, curves, closed, tolerance, tolerance_fraction, step) -> str\n\n"
+        "Unchecked core call behind fitconnect.evaluate(): the evaluation as JSON text.");
+  m.def("circle_errors", &run_circle_errors, py::arg("result"), py::arg("input"), py::arg("cx"),
+        py::arg("cy"), py::arg("radius"), py::arg("step"),
+        "circle_errors(result, input, cx, cy, radius, step) -> dict\n\n"
+        "Unchecked core call behind fitconnect.circle_errors().");
+#if FITCONNECT_PYTHON_RENDER
+  m.attr("HAS_RENDER") = true;
+  m.attr("LAYER_NAMES") = layer_names();
+  m.def("render", &run_render, py::arg("result"), py::arg("path"), py::arg("format"),
+        py::arg("params"), py::arg("truth"), py::arg("truth_closed"),
+        "render(result, path, format, params, truth, truth_closed) -> bytes | None\n\n"
+        "Unchecked core call behind fitconnect.render().");
+#else
+  m.attr("HAS_RENDER") = false;
+  m.attr("LAYER_NAMES") = "";
+#endif
 }
 
 }  // namespace
@@ -354,7 +620,7 @@ void bind(py::module_& m) {
         py::arg("details"),
         "write(result, path, format, details)\n\nUnchecked core call behind fitconnect.write().");
 
-  // Toolkit bindings (sample, evaluate) and render go here once their C++ modules land.
+  bind_toolkit(m);
 }
 
 }  // namespace fitconnect::python

@@ -58,7 +58,7 @@ def test_everything_public_has_a_docstring():
         obj = getattr(fitconnect, name)
         if callable(obj):
             assert inspect.getdoc(obj), name
-    for cls in (fitconnect.Result, fitconnect.Curve):
+    for cls in (fitconnect.Result, fitconnect.Curve, fitconnect.Sampling, fitconnect.Truth):
         for name in public_attributes(cls):
             assert inspect.getdoc(getattr(cls, name)), f"{cls.__name__}.{name}"
     for member in fitconnect.SampleClass:
@@ -67,7 +67,7 @@ def test_everything_public_has_a_docstring():
 
 def test_stubs_match_the_runtime_classes():
     core = stub_tree("_core.pyi")
-    for cls in (_core.Result, _core.Curve):
+    for cls in (_core.Result, _core.Curve, _core.Sampling, _core.Truth):
         stubbed = stub_class_members(core, cls.__name__)
         runtime = public_attributes(cls) | ({"__len__"} if hasattr(cls, "__len__") else set())
         assert stubbed == runtime, cls.__name__
