@@ -190,6 +190,12 @@ std::size_t output_vertices(const Result& r) {
   return n;
 }
 
+std::size_t output_edges(const Result& r) {
+  std::size_t n = 0;
+  for (const Curve& c : r.curves) n += c.indices.size() - (c.closed || c.indices.empty() ? 0 : 1);
+  return n;
+}
+
 /// "1 closed", "2 open", "1 closed + 3 open", "none".
 std::string curve_summary(const Result& r) {
   std::size_t closed = 0, open = 0;
@@ -241,7 +247,8 @@ void table1(const Args& a, std::ostream& out) {
       << "Ours: FitConnect with default options (denoise on, all cores), seconds = median of "
       << a.runs << " runs of reconstruct() (Stats::seconds); output = vertices on curves. "
       << "Paper files read with y flipped, as REF does. Paper = the published Table 1 "
-         "(2018 hardware); REF = the authors' program on this kind of machine (data README, ±50%).\n\n"
+         "(2018 hardware); REF = the authors' program on this kind of machine (data README, ±50%). "
+         "out is \"vertices / edges\" where REF's figure is.\n\n"
       << "| file | paper column | in | out | paper out | REF out | curves | REF closed | passes | paper #iter | operations | paper ops | s | REF s | paper s |\n"
       << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const fs::path& file : table1_files(a.data)) {
@@ -258,7 +265,10 @@ void table1(const Args& a, std::ostream& out) {
     }
     auto num = [](long v) { return v < 0 ? std::string("–") : std::to_string(v); };
     out << "| " << name << " | " << (ref.paper_column.empty() ? "–" : ref.paper_column) << " | "
-        << pts.size() << " | " << output_vertices(r) << " | " << num(ref.paper_out) << " | "
+        << pts.size() << " | " << output_vertices(r)
+        // REF's figure is "vertices / edges" where the README gives both (open curves, outliers).
+        << (ref.ref_out.find('/') != std::string::npos ? " / " + std::to_string(output_edges(r)) : "")
+        << " | " << num(ref.paper_out) << " | "
         << (ref.ref_out.empty() ? "–" : ref.ref_out) << " | " << curve_summary(r) << " | "
         << (ref.ref_closed.empty() ? "–" : ref.ref_closed) << " | " << r.stats.passes
         << (r.stats.pass_cap_hit ? " (cap)" : "") << " | " << num(ref.paper_iter) << " | "
