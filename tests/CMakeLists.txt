@@ -157,6 +157,10 @@ if(TARGET fitconnect_cli)
     CHECK "check-obj|${D}/stdout.obj|${D}/rt.json" REQUIRES cli_rt_json)
   fitconnect_cli_test(cli_details ARGS reconstruct|${D}/small_circle.xy|${HNN}|--details|-o|-
     STDOUT "\"samples\":\\[\\{\"class\":\"curve\",\"curve\":0,")
+  fitconnect_cli_test(cli_progress ARGS reconstruct|${D}/small_circle.xy|--progress
+    STDERR "fitconnect: +[0-9]+% of samples settled")
+  fitconnect_cli_test(cli_fitconnect_default ARGS reconstruct|${D}/circle.xy
+    STDOUT "1000 points -> 1 curve \\(1 closed, 0 open\\) by fitconnect")
   fitconnect_cli_test(cli_quiet ARGS reconstruct|${D}/small_circle.xy|${HNN}|--quiet|-o|${D}/quiet.json
     STDOUT "^$" QUIET CHECK "check-json|${D}/quiet.json|${D}/small_circle.xy")
 endif()

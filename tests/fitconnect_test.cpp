@@ -243,3 +243,32 @@ TEST(FitConnect, RandomAndAdversarialInputsKeepTheGuarantees) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(FitConnect, ResultDoesNotDependOnTheThreadCount) {
+  // Large enough that every parallel stage (neighbour prefetch, blending) really splits the work.
+  auto pts = circle(12000, 1.0);
+  add_noise(pts, 2 * std::numbers::pi / 12000, 11);
+  pts = shuffled(pts, 12);
+  Options one;
+  one.threads = 1;
+  const Result a = reconstruct(pts, one);
+  for (unsigned t : {2u, 3u, 8u}) {
+    Options many;
+    many.threads = t;
+    const Result b = reconstruct(pts, many);
+    ASSERT_EQ(a.curves.size(), b.curves.size()) << t << " threads";
+    for (std::size_t c = 0; c < a.curves.size(); ++c) {
+      EXPECT_EQ(a.curves[c].indices, b.curves[c].indices) << t << " threads";
+      EXPECT_EQ(a.curves[c].points, b.curves[c].points) << t << " threads";  // bitwise
+    }
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      ASSERT_EQ(a.samples[i].position, b.samples[i].position);
+      ASSERT_EQ(a.samples[i].noise, b.samples[i].noise);
+    }
+    EXPECT_EQ(b.stats.threads, t);
+  }
+}
+
+}  // namespace

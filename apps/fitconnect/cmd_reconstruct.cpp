@@ -1,6 +1,7 @@
 // `fitconnect reconstruct`: read a point file, reconstruct the curves, write them or summarise
 // them.
 #include <cstdio>
+#include <unistd.h>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -23,6 +24,7 @@ struct ReconstructArgs {
   bool no_denoise = false;
   bool details = false;
   bool quiet = false;
+  bool progress = false;
   std::uint64_t max_points = Options{}.max_points;
   unsigned threads = 0;
   std::string render;  // picture of the result (cairo renderer); empty = none
@@ -64,6 +66,14 @@ int run(const ReconstructArgs& a) {
   options.denoise = !a.no_denoise;
   options.max_points = a.max_points;
   options.threads = a.threads;
+  // Progress on standard error (share of samples settled), for long runs: when stderr is a
+  // terminal, or forced with --progress. The line is cleared when the run ends.
+  const bool show_progress = !a.quiet && (a.progress || isatty(fileno(stderr)));
+  if (show_progress)
+    options.progress = [](double settled) {
+      std::fprintf(stderr, "\rfitconnect: %3.0f%% of samples settled", 100.0 * settled);
+      std::fflush(stderr);
+    };
   // Decide the output format before the (possibly long) run, so a typo fails at once.
   std::optional<Format> format;
   if (!a.output.empty())
@@ -83,6 +93,7 @@ int run(const ReconstructArgs& a) {
     throw InvalidInput(a.input + ": " + std::to_string(points.size()) +
                        " points, more than --max-points " + std::to_string(options.max_points));
   const Result result = reconstruct(points, options);
+  if (show_progress) std::fprintf(stderr, "\r%*s\r", 40, "");
 
 #if FITCONNECT_CLI_RENDER
   if (picture) render(a.render, points, result, *picture);
@@ -142,6 +153,9 @@ Action add_reconstruct_command(CLI::App& app) {
                 "JSON output: add a 'samples' array with every input point's class, curve, "
                 "position, fitted circle and noise.");
   sub->add_flag("-q,--quiet", args->quiet, "Print nothing but errors.");
+  sub->add_flag("--progress", args->progress,
+                "Show the share of samples settled on standard error while running (default: "
+                "only when standard error is a terminal).");
   sub->add_option("--max-points", args->max_points,
                   "Refuse inputs with more points than this (default 50000000). Example: "
                   "--max-points 1000000")

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/geometry.h"
+#include "core/parallel.h"
 
 namespace fitconnect::detail {
 namespace {
@@ -26,7 +27,8 @@ Point own_normal(std::span<const Point> pts, const PointFit& f, std::uint32_t k)
 }  // namespace
 
 std::vector<Point> blend_positions(std::span<const Point> pts, const std::vector<State>& state,
-                                   const Links& links, const std::vector<PointFit>& fit) {
+                                   const Links& links, const std::vector<PointFit>& fit,
+                                   unsigned threads) {
   const std::size_t n = pts.size();
   std::vector<Point> sum(n, {0.0, 0.0});
   std::vector<double> weight(n, 0.0);
@@ -40,55 +42,78 @@ std::vector<Point> blend_positions(std::span<const Point> pts, const std::vector
       weight[k] = 1.0;
     }
   }
-  // 2. Every CURVE owner contributes to each sample of its neighbourhood (gather order: owners
-  // ascending, so the sums are bit-identical on every run).
-  for (std::uint32_t i = 0; i < n; ++i) {
-    if (state[i] != State::curve || !fit[i].exists()) continue;
-    const PointFit& fi = fit[i];
-    const CircleFit& gi = fi.circle;
-    if (fi.side[0].empty() || fi.side[1].empty()) continue;
-    const double lo = gi.coordinate(pts[i], pts[fi.side[0].back()]);
-    const double hi = gi.coordinate(pts[i], pts[fi.side[1].back()]);
-    const double scale = gi.is_line ? std::max(hi - lo, 1e-300) : 1.0;
-    for (int s = 0; s < 2; ++s) {
-      for (std::uint32_t k : fi.side[s]) {
-        if (frozen[k] || !fit[k].exists()) continue;
-        const Point nk = own_normal(pts, fit[k], k);
-        if (nk.x == 0.0 && nk.y == 0.0) continue;  // k at its own centre (§9.6)
-        const double theta_k = gi.coordinate(pts[i], pts[k]);
-        // Intersections of the line pts[k] + t·nk with Γ(i).
-        Point cand[2];
-        int count = 0;
-        if (gi.is_line) {
-          const Point normal = gi.normal_at(pts[k]);
-          const double denom = dot(nk, normal);
-          if (std::abs(denom) < 1e-12) continue;
-          const double t = -dot(pts[k] - gi.center, normal) / denom;
-          cand[count++] = pts[k] + t * nk;
-        } else {
-          const Point d = pts[k] - gi.center;
-          const double b = dot(nk, d), c = squared_norm(d) - gi.radius * gi.radius;
-          const double disc = b * b - c;
-          if (disc < 0.0) continue;
-          const double root = std::sqrt(disc);
-          cand[count++] = pts[k] + (-b - root) * nk;
-          cand[count++] = pts[k] + (-b + root) * nk;
+  // 2. Every CURVE owner contributes to each sample of its neighbourhood. The intersections are
+  // computed in parallel per owner into an owner-major table; they are then added in ascending
+  // owner order, so the sums are bit-identical whatever the thread count (ALGORITHM.md §10).
+  std::vector<std::size_t> offset(n + 1, 0);
+  for (std::uint32_t i = 0; i < n; ++i)
+    offset[i + 1] = offset[i] + (state[i] == State::curve && fit[i].exists() ? fit[i].size() - 1 : 0);
+  std::vector<Point> contribution(offset[n]);
+  std::vector<char> has(offset[n], 0);
+  parallel_for(n, threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t ii = begin; ii < end; ++ii) {
+      const auto i = static_cast<std::uint32_t>(ii);
+      if (offset[i + 1] == offset[i]) continue;
+      const PointFit& fi = fit[i];
+      const CircleFit& gi = fi.circle;
+      if (fi.side[0].empty() || fi.side[1].empty()) continue;
+      const double lo = gi.coordinate(pts[i], pts[fi.side[0].back()]);
+      const double hi = gi.coordinate(pts[i], pts[fi.side[1].back()]);
+      const double scale = gi.is_line ? std::max(hi - lo, 1e-300) : 1.0;
+      std::size_t slot = offset[i];
+      for (int s = 0; s < 2; ++s) {
+        for (std::uint32_t k : fi.side[s]) {
+          const std::size_t at = slot++;
+          if (frozen[k] || !fit[k].exists()) continue;
+          const Point nk = own_normal(pts, fit[k], k);
+          if (nk.x == 0.0 && nk.y == 0.0) continue;  // k at its own centre (§9.6)
+          const double theta_k = gi.coordinate(pts[i], pts[k]);
+          // Intersections of the line pts[k] + t·nk with Γ(i).
+          Point cand[2];
+          int count = 0;
+          if (gi.is_line) {
+            const Point normal = gi.normal_at(pts[k]);
+            const double denom = dot(nk, normal);
+            if (std::abs(denom) < 1e-12) continue;
+            const double t = -dot(pts[k] - gi.center, normal) / denom;
+            cand[count++] = pts[k] + t * nk;
+          } else {
+            const Point d = pts[k] - gi.center;
+            const double b = dot(nk, d), c = squared_norm(d) - gi.radius * gi.radius;
+            const double disc = b * b - c;
+            if (disc < 0.0) continue;
+            const double root = std::sqrt(disc);
+            cand[count++] = pts[k] + (-b - root) * nk;
+            cand[count++] = pts[k] + (-b + root) * nk;
+          }
+          int best = -1;
+          double best_gap = 0.0;
+          for (int j = 0; j < count; ++j) {
+            const double theta = gi.coordinate(pts[i], cand[j]);
+            const double tol = kArcTolerance * scale;
+            if (theta < lo - tol || theta > hi + tol) continue;  // outside i's arc
+            if ((s == 0) != (theta < 0.0) && std::abs(theta) > tol) continue;  // k's side of i
+            const double gap = std::abs(theta - theta_k);
+            if (best < 0 || gap < best_gap) best = j, best_gap = gap;
+          }
+          if (best < 0) continue;
+          contribution[at] = cand[best];
+          has[at] = 1;
         }
-        int best = -1;
-        double best_gap = 0.0;
-        for (int j = 0; j < count; ++j) {
-          const double theta = gi.coordinate(pts[i], cand[j]);
-          const double tol = kArcTolerance * scale;
-          if (theta < lo - tol || theta > hi + tol) continue;  // outside i's arc
-          if ((s == 0) != (theta < 0.0) && std::abs(theta) > tol) continue;  // k's side of i
-          const double gap = std::abs(theta - theta_k);
-          if (best < 0 || gap < best_gap) best = j, best_gap = gap;
-        }
-        if (best < 0) continue;
-        sum[k] = sum[k] + cand[best];
-        weight[k] += 1.0;
       }
     }
+  }, 1024);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    std::size_t at = offset[i];
+    if (at == offset[i + 1]) continue;
+    for (int s = 0; s < 2; ++s)
+      for (std::uint32_t k : fit[i].side[s]) {
+        if (has[at]) {
+          sum[k] = sum[k] + contribution[at];
+          weight[k] += 1.0;
+        }
+        ++at;
+      }
   }
   // 3. The mean of the contributions, or the raw sample.
   std::vector<Point> out(pts.begin(), pts.end());

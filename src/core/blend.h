@@ -15,7 +15,9 @@ namespace fitconnect::detail {
 /// intersection of k's normal line with Γ(i) that lies within i's arc on k's side (the one
 /// angularly closest to k if both do). Samples no fit reaches keep their raw position.
 /// \param state, links, fit  the final state of the visit loop
+/// \param threads  worker threads; the result is bit-identical for any count
 std::vector<Point> blend_positions(std::span<const Point> points, const std::vector<State>& state,
-                                   const Links& links, const std::vector<PointFit>& fit);
+                                   const Links& links, const std::vector<PointFit>& fit,
+                                   unsigned threads = 1);
 
 }  // namespace fitconnect::detail

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <string>
+#include <utility>
 
 #include "core/features.h"
+#include "core/parallel.h"
 #include "fitconnect/errors.h"
 
 namespace fitconnect::detail {
@@ -335,13 +337,12 @@ bool is_consistent(const ConnectState& st, std::uint32_t n) {
 
 void visit(ConnectState& st, std::uint32_t p) {
   ++st.counters.visits;
-  // A. Snapshot of the fit (not of K(p)).
-  const PointFit previous = st.fit[p];
   const State old = st.state[p];
   // B. Terminus candidate, judged on the current fit before growing.
   const std::uint32_t candidate_partner = terminus_candidate(st, p);
 
-  // C. Grow K(p) by one (two on the first visit) and refit.
+  // C. Grow K(p) by one (two on the first visit) and refit. A. The previous fit is kept (moved,
+  // not copied) for E and J; K(p) is not restored.
   GrowingNeighbors& knn = st.knn[p];
   const std::size_t before = knn.size();
   bool grew = false;
@@ -351,9 +352,10 @@ void visit(ConnectState& st, std::uint32_t p) {
   } else if (!knn.exhausted(st.index) && !locally_exhausted(st, p)) {
     grew = knn.grow(st.index, p);
   }
+  PointFit previous;
   if (grew) {
     for (std::size_t j = before; j < knn.size(); ++j) st.referrers[knn[j]].push_back(p);
-    st.fit[p] = make_fit(st.points, p, knn.list());
+    previous = std::exchange(st.fit[p], make_fit(st.points, p, knn.list()));
     ++st.counters.fits;
     st.changed = true;
     st.set_state(p, st.fit[p].conforming ? State::conforming : State::nonconforming);
@@ -376,9 +378,16 @@ void visit(ConnectState& st, std::uint32_t p) {
   propagate(st);  // I
   // J. A failed larger fit keeps the last conforming fit and its links; K(p) keeps growing.
   if (st.state[p] == State::nonconforming && old == State::conforming) {
-    st.fit[p] = previous;
+    if (grew) st.fit[p] = std::move(previous);
     st.set_state(p, State::conforming);
   }
+}
+
+void prefetch_neighbours(ConnectState& st, unsigned threads) {
+  parallel_for(st.size(), threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t p = begin; p < end; ++p)
+      st.knn[p].prefetch(st.index, static_cast<std::uint32_t>(p), 8);
+  });
 }
 
 void run_visit_loop(ConnectState& st, const std::function<void(double)>& progress) {

@@ -97,6 +97,10 @@ bool is_consistent(const ConnectState& st, std::uint32_t n);
 /// One visit of p: steps A-J of ALGORITHM.md §5.4.
 void visit(ConnectState& st, std::uint32_t p);
 
+/// Fetches every sample's first neighbours in parallel (the first pass needs them all; each list
+/// is touched by one thread only, so the result does not depend on `threads`).
+void prefetch_neighbours(ConnectState& st, unsigned threads);
+
 /// Runs the visit loop until U is empty (or the pass cap / a stall stops it). `progress` (may be
 /// empty) is called with the settled fraction now and then.
 void run_visit_loop(ConnectState& st, const std::function<void(double)>& progress);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <numeric>
+#include <utility>
 
 #include "core/geometry.h"
 
@@ -22,24 +23,27 @@ int PointFit::rank_in(int s, std::uint32_t q) const {
 PointFit make_fit(std::span<const Point> points, std::uint32_t p,
                   std::span<const std::uint32_t> neighbours) {
   PointFit fit;
-  std::vector<std::uint32_t> members;
-  members.reserve(neighbours.size() + 1);
+  // Scratch buffers reused across calls (one set per thread): make_fit runs once per visit.
+  thread_local std::vector<std::uint32_t> members;
+  thread_local std::vector<std::pair<double, std::uint32_t>> order;
+  members.clear();
   members.push_back(p);
   members.insert(members.end(), neighbours.begin(), neighbours.end());
   fit.circle = fit_circle(points, members);
   if (!fit.circle.valid) return fit;
 
-  // Signed position of every fitted point along the fit, relative to p (θ(p) = 0).
-  std::vector<double> theta(members.size());
-  for (std::size_t j = 0; j < members.size(); ++j)
-    theta[j] = j == 0 ? 0.0 : fit.circle.coordinate(points[p], points[members[j]]);
-  std::vector<std::size_t> order(members.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return theta[a] < theta[b]; });
-  const auto self = static_cast<std::size_t>(std::find(order.begin(), order.end(), 0) - order.begin());
-  for (std::size_t j = self; j-- > 0;) fit.side[0].push_back(members[order[j]]);
-  for (std::size_t j = self + 1; j < order.size(); ++j) fit.side[1].push_back(members[order[j]]);
+  // Signed position of every fitted point along the fit, relative to p (θ(p) = 0), sorted stably
+  // (ties keep the kNN order, p first): the pair's second member is the kNN rank.
+  order.clear();
+  for (std::uint32_t j = 0; j < members.size(); ++j)
+    order.emplace_back(j == 0 ? 0.0 : fit.circle.coordinate(points[p], points[members[j]]), j);
+  std::sort(order.begin(), order.end());
+  std::size_t self = 0;
+  while (order[self].second != 0) ++self;
+  fit.side[0].reserve(self);
+  fit.side[1].reserve(order.size() - self - 1);
+  for (std::size_t j = self; j-- > 0;) fit.side[0].push_back(members[order[j].second]);
+  for (std::size_t j = self + 1; j < order.size(); ++j) fit.side[1].push_back(members[order[j].second]);
   fit.conforming = is_conforming(fit, points, p);
   return fit;
 }

@@ -44,6 +44,7 @@ std::vector<std::uint32_t> NeighborIndex::nearest(Point query, std::size_t k) co
   std::vector<std::uint32_t> out;
   if (k == 0) return out;
   const double q[2] = {query.x, query.y};
+  if (k > 64) return nearest_by_radius(query, k);
   // Ask for one more than needed: if the extra one is strictly farther than the k-th, the k
   // nearest are unambiguous; otherwise collect the whole tie shell by a radius search.
   const std::size_t m = std::min(k + 1, n);
@@ -77,6 +78,44 @@ std::vector<std::uint32_t> NeighborIndex::nearest(Point query, std::size_t k) co
   return out;
 }
 
+std::vector<std::uint32_t> NeighborIndex::nearest_by_radius(Point query, std::size_t k) const {
+  // nanoflann's k-NN result set inserts by shifting (O(k) per point, O(k^2) per query), so large
+  // batches are collected by radius searches of doubling radius instead and sorted once.
+  const double q[2] = {query.x, query.y};
+  const std::size_t n = points_.size();
+  double radius = 0.0;
+  {
+    // Start from the distance of the 64th neighbour, a cheap k-NN query.
+    const std::size_t m = std::min<std::size_t>(64, n);
+    std::vector<std::uint32_t> idx(m);
+    std::vector<double> d2(m);
+    impl_->tree.knnSearch(q, m, idx.data(), d2.data());
+    radius = std::max(d2[m - 1], std::numeric_limits<double>::min());
+  }
+  std::vector<std::pair<std::uint32_t, double>> matches;
+  nanoflann::SearchParams params;
+  params.sorted = false;
+  while (true) {
+    radius *= 4.0;  // squared radius: doubles the distance
+    matches.clear();
+    impl_->tree.radiusSearch(q, radius, matches, params);
+    if (matches.size() > k || matches.size() == n) break;
+  }
+  std::vector<std::pair<double, std::uint32_t>> cand(matches.size());
+  for (std::size_t i = 0; i < matches.size(); ++i) {
+    const Point& p = points_[matches[i].first];
+    cand[i] = {(p.x - query.x) * (p.x - query.x) + (p.y - query.y) * (p.y - query.y),
+               matches[i].first};
+  }
+  // Every sample strictly inside the radius was found, so the k smallest (with the tie shell) are
+  // exact; sort only the prefix that is needed.
+  const std::size_t take = std::min(k, cand.size());
+  std::partial_sort(cand.begin(), cand.begin() + static_cast<std::ptrdiff_t>(take), cand.end());
+  std::vector<std::uint32_t> out(take);
+  for (std::size_t i = 0; i < take; ++i) out[i] = cand[i].second;
+  return out;
+}
+
 std::vector<std::uint32_t> NeighborIndex::nearest_others(std::uint32_t self, std::size_t k) const {
   const std::size_t n = points_.size();
   k = std::min(k, n > 0 ? n - 1 : 0);
@@ -97,6 +136,11 @@ void GrowingNeighbors::grow_to(const NeighborIndex& index, std::uint32_t self, s
     cache_ = index.nearest_others(self, fetch);
   }
   size_ = std::max(size_, k);
+}
+
+void GrowingNeighbors::prefetch(const NeighborIndex& index, std::uint32_t self, std::size_t m) {
+  m = std::min(m, index.size() > 0 ? index.size() - 1 : 0);
+  if (m > cache_.size()) cache_ = index.nearest_others(self, m);
 }
 
 bool GrowingNeighbors::grow(const NeighborIndex& index, std::uint32_t self) {

@@ -29,6 +29,7 @@ class NeighborIndex {
   [[nodiscard]] std::vector<std::uint32_t> nearest_others(std::uint32_t self, std::size_t k) const;
 
  private:
+  std::vector<std::uint32_t> nearest_by_radius(Point query, std::size_t k) const;
   struct Impl;
   std::span<const Point> points_;
   std::unique_ptr<Impl> impl_;
@@ -46,6 +47,9 @@ class GrowingNeighbors {
   [[nodiscard]] bool exhausted(const NeighborIndex& index) const { return size_ + 1 >= index.size(); }
   /// Extends K(p) to min(k, N - 1) entries.
   void grow_to(const NeighborIndex& index, std::uint32_t self, std::size_t k);
+  /// Fills the cache with the min(m, N - 1) nearest samples without growing K(p) (a parallel
+  /// prefetch: it touches only this list).
+  void prefetch(const NeighborIndex& index, std::uint32_t self, std::size_t m);
   /// Appends the next nearest sample; false when already exhausted.
   bool grow(const NeighborIndex& index, std::uint32_t self);
 

@@ -13,6 +13,7 @@
 #include "core/geometry.h"
 #include "core/hnn_crust.h"
 #include "core/neighbors.h"
+#include "core/parallel.h"
 #include "core/work_set.h"
 #include "fitconnect/fitconnect.h"
 
@@ -44,6 +45,7 @@ Connection run_fitconnect(const NeighborIndex& index, const Options& options, St
     return out;
   }
   ConnectState st(index, make_schedule(options.schedule, n, options.max_passes));
+  prefetch_neighbours(st, resolve_threads(options.threads));
   run_visit_loop(st, options.progress);
   check_invariants(st, "reconstruction");
   stats.passes = st.pending->passes() - (st.counters.stalled ? 1 : 0);
@@ -92,7 +94,8 @@ Result reconstruct(std::span<const Point> input, const Options& options) {
 
   Result result;
   result.stats.method = to_string(options.method);
-  result.stats.threads = 1;
+  const unsigned threads = resolve_threads(options.threads);
+  result.stats.threads = threads;
   Connection conn;
   switch (options.method) {
     case Method::hnn_crust: conn.links = hnn_crust(index); break;
@@ -102,7 +105,7 @@ Result reconstruct(std::span<const Point> input, const Options& options) {
   // Output positions in the work frame: blended (§4.4) or the raw samples.
   const std::vector<Point> positions =
       options.denoise && !conn.fit.empty() && !conn.state.empty()
-          ? blend_positions(work.points, conn.state, conn.links, conn.fit)
+          ? blend_positions(work.points, conn.state, conn.links, conn.fit, threads)
           : work.points;
 
   // Per-sample data in the caller's indices; duplicates point at their representative.
