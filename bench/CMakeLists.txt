@@ -1,7 +1,27 @@
-# Google Benchmark programs (issue: speed and scale)
+# Benchmarks (issue 8: speed and scale). Not registered with ctest except the scaling smoke test:
+# speed is reported by running them, correctness by the tests. See docs/performance.md.
 find_package(benchmark REQUIRED)
 
-# fit_bench: the cost of one Hyper circle fit at several neighbourhood sizes.
-add_executable(fit_bench fit_bench.cpp)
-target_include_directories(fit_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(fit_bench PRIVATE fitconnect benchmark::benchmark fitconnect_warnings)
+# fitconnect_add_bench(NAME source...): a Google Benchmark program that may use internal headers.
+function(fitconnect_add_bench name)
+  add_executable(${name} ${ARGN})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE fitconnect benchmark::benchmark
+                        $<BUILD_INTERFACE:Eigen3::Eigen> fitconnect_warnings)
+endfunction()
+
+fitconnect_add_bench(knn_bench knn_bench.cpp)          # k-d tree, nearest_others, K(p) growth
+fitconnect_add_bench(fit_bench fit_bench.cpp)          # one Hyper circle fit
+fitconnect_add_bench(connect_bench connect_bench.cpp)  # reconstruct(), denoise off
+fitconnect_add_bench(blend_bench blend_bench.cpp)      # reconstruct(), denoise on vs off
+
+# scaling: time, peak RSS and counters for N = 10^3 ... 10^6 (public API only, see compare.sh).
+add_executable(scaling scaling.cpp)
+target_link_libraries(scaling PRIVATE fitconnect fitconnect_warnings)
+
+if(FITCONNECT_BUILD_TESTS)
+  # Smoke test so the command cannot rot; it checks that it runs and prints its table, not speed.
+  add_test(NAME bench_scaling_smoke COMMAND scaling --max 1000 --repeat 1)
+  set_tests_properties(bench_scaling_smoke PROPERTIES TIMEOUT 120
+    PASS_REGULAR_EXPRESSION "\\| spiral-outliers \\| 1000 \\| 1010 \\|")
+endif()

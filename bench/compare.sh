@@ -1,0 +1,121 @@
+#!/usr/bin/env bash
+# Compares two revisions of fitconnect side by side in one run (docs/performance.md):
+#   bench/compare.sh REV_A REV_B [--max N] [--repeat R] [--case LIST] [--threads T] [--budget S]
+#                                [--timeout S] [--seed S] [--no-denoise]
+# Each revision's library is built once (Release, no tests/CLI/Python/render/bench) in a temporary
+# git worktree under build/compare/, and this checkout's bench/scaling.cpp (public API only) is
+# compiled against it, so both sides run the same driver on the same seeded inputs. The two
+# binaries then run alternately, one size and one repeat at a time (A, B, A, B, ...), so machine
+# load drifts hit both alike; the table gives each side's median time and peak RSS and B/A.
+# Builds are cached by commit in build/compare/<sha>/; delete that folder to rebuild.
+set -euo pipefail
+if (($# < 2)); then
+  sed -n '2,4p' "$0" | sed 's/^# \{0,1\}//'
+  exit 2
+fi
+REV_A=$1
+REV_B=$2
+shift 2
+ROOT=$(git -C "$(dirname "$0")/.." rev-parse --show-toplevel)
+OUT="$ROOT/build/compare"
+CXX=${CXX:-c++}
+JOBS=${JOBS:-2}
+mkdir -p "$OUT"
+
+# build_rev REV: prints the path of a scaling binary for REV (progress goes to stderr).
+build_rev() {
+  local sha dir
+  sha=$(git -C "$ROOT" rev-parse --verify "$1^{commit}") || { echo "compare: no revision '$1'" >&2; exit 2; }
+  sha=${sha:0:12}
+  dir="$OUT/$sha"
+  if [[ ! -x "$dir/scaling" ]]; then
+    echo "compare: building $1 ($sha) in $dir" >&2
+    rm -rf "$dir/src"
+    git -C "$ROOT" worktree prune
+    git -C "$ROOT" worktree add --detach --force "$dir/src" "$sha" >/dev/null 2>&1
+    cmake -S "$dir/src" -B "$dir/build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+      -DFITCONNECT_BUILD_TESTS=OFF -DFITCONNECT_BUILD_CLI=OFF -DFITCONNECT_BUILD_PYTHON=OFF \
+      -DFITCONNECT_BUILD_BENCH=OFF -DFITCONNECT_BUILD_RENDER=OFF "-DFITCONNECT_DATA_DIR=$ROOT/../shared/data" \
+      >"$dir/cmake.log" 2>&1 || { echo "compare: configuring $1 failed, see $dir/cmake.log" >&2; exit 1; }
+    cmake --build "$dir/build" --target fitconnect -j "$JOBS" >>"$dir/cmake.log" 2>&1 \
+      || { echo "compare: building $1 failed, see $dir/cmake.log" >&2; exit 1; }
+    # Same optimisation flags as CMake's Release build; the library is static.
+    "$CXX" -std=c++20 -O3 -DNDEBUG -I"$dir/src/include" -o "$dir/scaling.tmp" \
+      "$ROOT/bench/scaling.cpp" "$dir/build/libfitconnect.a" -pthread \
+      || { echo "compare: compiling bench/scaling.cpp against $1 failed" >&2; exit 1; }
+    mv "$dir/scaling.tmp" "$dir/scaling"
+    # The source worktree is only needed for the build: remove it, keep the binary.
+    git -C "$ROOT" worktree remove --force "$dir/src"
+  fi
+  echo "$dir/scaling"
+}
+
+BIN_A=$(build_rev "$REV_A")
+BIN_B=$(build_rev "$REV_B")
+exec python3 - "$REV_A" "$BIN_A" "$REV_B" "$BIN_B" "$@" <<'EOF'
+import json, math, subprocess, sys
+
+rev_a, bin_a, rev_b, bin_b, *args = sys.argv[1:]
+opts = {"--max": "1000000", "--repeat": None, "--case": "circle,noisy-circle,spiral-outliers",
+        "--budget": "120"}
+passthrough = []  # flags handed to every scaling run unchanged
+i = 0
+while i < len(args):
+    a = args[i]
+    if a in opts and i + 1 < len(args):
+        opts[a] = args[i + 1]; i += 2
+    elif a in ("--threads", "--timeout", "--seed") and i + 1 < len(args):
+        passthrough += [a, args[i + 1]]; i += 2
+    elif a == "--no-denoise":
+        passthrough.append(a); i += 1
+    else:
+        sys.exit(f"compare: unknown or incomplete argument '{a}'")
+max_n, budget = int(float(opts["--max"])), float(opts["--budget"])
+sizes = [n for n in (10**3, 10**4, 10**5, 10**6) if n <= max_n]
+
+def run(binary, case, n):
+    cmd = [binary, "--json", "--case", case, "--n", str(n), "--repeat", "1",
+           "--budget", str(budget)] + passthrough
+    out = subprocess.run(cmd, capture_output=True, text=True)
+    if out.returncode != 0:
+        sys.exit(f"compare: {' '.join(cmd)} exited {out.returncode}: {out.stderr.strip()}")
+    return json.loads(out.stdout)["rows"][0]
+
+def median(v):
+    v = sorted(v); m = len(v) // 2
+    return v[m] if len(v) % 2 else 0.5 * (v[m - 1] + v[m])
+
+first = json.loads(subprocess.run([bin_a, "--json", "--n", "3", "--case", "circle", "--repeat", "1"],
+                                  capture_output=True, text=True, check=True).stdout)["machine"]
+print(f"machine: {first['cores']} cores (nproc), {first['cpu']}, {first['ram_gib']:.1f} GiB RAM")
+print(f"A = {rev_a}, B = {rev_b}; runs alternate A, B per repeat; extra flags: {' '.join(passthrough) or 'none'}\n")
+print("| case | N | A time (s) | B time (s) | B/A time | A RSS (MB) | B RSS (MB) | A visits | B visits | A curves | B curves | runs |")
+print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+for case in opts["--case"].split(","):
+    skip = None
+    for n in sizes:
+        if skip:
+            print(f"| {case} | {n} | {skip} |"); continue
+        repeat = int(opts["--repeat"]) if opts["--repeat"] else (3 if n <= 10**5 else 1)
+        ra, rb = [], []
+        for _ in range(repeat):
+            print(f"compare: {case} N={n} ...", file=sys.stderr, flush=True)
+            ra.append(run(bin_a, case, n))
+            rb.append(run(bin_b, case, n))
+            if not (ra[-1]["ok"] and rb[-1]["ok"]) or max(ra[-1]["seconds"], rb[-1]["seconds"]) > budget:
+                break
+        a, b = ra[-1], rb[-1]
+        if not (a["ok"] and b["ok"]):
+            status = f"A: {a.get('status', 'ok')}; B: {b.get('status', 'ok')}"
+            print(f"| {case} | {n} | {status} |")
+            skip = "skipped (previous size failed)"
+            continue
+        ta, tb = median([r["seconds"] for r in ra]), median([r["seconds"] for r in rb])
+        ratio = tb / ta if ta > 0 else math.inf
+        print(f"| {case} | {n} | {ta:.4g} | {tb:.4g} | {ratio:.3f} | "
+              f"{max(r['rss_mb'] for r in ra):.0f} | {max(r['rss_mb'] for r in rb):.0f} | "
+              f"{a['visits']} | {b['visits']} | {a['curves']} ({a['closed']}) | "
+              f"{b['curves']} ({b['closed']}) | {len(ra)} |", flush=True)
+        if max(ta, tb) > budget:
+            skip = f"skipped (previous size took {max(ta, tb):.0f} s)"
+EOF
