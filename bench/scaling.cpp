@@ -73,6 +73,7 @@ struct Run {
   enum class Outcome { ok, failed, timeout, crashed } outcome = Outcome::ok;
   RunReport report;
   double rss_mb = 0.0;
+  double cpu_seconds = 0.0;  // user + system time of the child (input generation included)
   std::string why;  // for failed/crashed
 };
 
@@ -192,6 +193,8 @@ Run run_once(const std::string& name, std::size_t n, const Args& a) {
   while (wait4(pid, &status, 0, &ru) < 0 && errno == EINTR) {
   }
   run.rss_mb = static_cast<double>(ru.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+  run.cpu_seconds = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+                    1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
   if (WIFSIGNALED(status)) {
     run.outcome = WTERMSIG(status) == SIGALRM ? Run::Outcome::timeout : Run::Outcome::crashed;
     run.why = WTERMSIG(status) == SIGALRM ? "killed after " + std::to_string(a.timeout) + " s"
@@ -210,6 +213,7 @@ struct Row {
   std::string skipped;  // non-empty: why this size was not run
   std::vector<Run> runs;
   double median = 0.0;
+  double cpu_median = 0.0;  // CPU time: on a shared machine wall time alone can mislead
   double rss_mb = 0.0;  // largest over the runs
   [[nodiscard]] bool ok() const {
     return skipped.empty() && !runs.empty() && runs.back().outcome == Run::Outcome::ok;
@@ -225,16 +229,17 @@ double median_of(std::vector<double> v) {
 Row measure(const std::string& name, std::size_t n, const Args& a) {
   Row row{name, n, {}, {}, 0.0, 0.0};
   const unsigned repeat = a.repeat.value_or(n <= 100'000 ? 3u : 1u);
-  std::vector<double> times;
+  std::vector<double> times, cpu;
   for (unsigned r = 0; r < repeat; ++r) {
     row.runs.push_back(run_once(name, n, a));
     const Run& run = row.runs.back();
     row.rss_mb = std::max(row.rss_mb, run.rss_mb);
     if (run.outcome != Run::Outcome::ok) break;
     times.push_back(run.report.seconds);
+    cpu.push_back(run.cpu_seconds);
     if (run.report.seconds > a.budget) break;  // one over-budget run is measurement enough
   }
-  if (!times.empty()) row.median = median_of(times);
+  if (!times.empty()) row.median = median_of(times), row.cpu_median = median_of(cpu);
   return row;
 }
 
@@ -266,6 +271,7 @@ std::string trim(std::string s) {
 
 struct Machine {
   long cores = 0;
+  std::string load;  // /proc/loadavg at the end: other work on the machine skews wall times
   std::string cpu = "unknown";
   double ram_gib = 0.0;
 };
@@ -285,6 +291,9 @@ Machine describe_machine() {
       m.ram_gib = std::strtod(line.c_str() + 9, nullptr) / (1024.0 * 1024.0);
       break;
     }
+  std::ifstream loadavg("/proc/loadavg");
+  std::string l1, l5, l15;
+  if (loadavg >> l1 >> l5 >> l15) m.load = l1 + " " + l5 + " " + l15;
   return m;
 }
 
@@ -321,24 +330,25 @@ std::string failure_text(const Row& r) {
 
 void print_markdown(const Machine& m, const Args& a, const std::vector<Row>& rows) {
   std::cout << "machine: " << m.cores << " cores (nproc), " << m.cpu << ", "
-            << fmt("%.1f", m.ram_gib) << " GiB RAM\n"
+            << fmt("%.1f", m.ram_gib) << " GiB RAM, load average " << m.load << "\n"
             << "fitconnect " << version() << ", threads option " << a.threads
             << (a.threads == 0 ? " (all cores)" : "") << ", denoise " << (a.denoise ? "on" : "off")
             << ", seed " << a.seed << ", budget " << a.budget << " s, timeout " << a.timeout
             << " s\n\n";
-  std::cout << "| case | N | points | time (s) | runs | peak RSS (MB) | passes | visits | fits | "
+  std::cout << "| case | N | points | time (s) | CPU (s) | runs | peak RSS (MB) | passes | visits | fits | "
                "curves (closed) | on curves | removed |\n"
-            << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+            << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const Row& r : rows) {
     std::cout << "| " << r.name << " | " << r.n << " | ";
     if (!r.ok()) {
       std::cout << "| " << failure_text(r);
-      if (!r.runs.empty()) std::cout << " | " << r.runs.size() << " | " << fmt("%.0f", r.rss_mb);
+      if (!r.runs.empty()) std::cout << " | | " << r.runs.size() << " | " << fmt("%.0f", r.rss_mb);
       std::cout << " |\n";
       continue;
     }
     const RunReport& q = r.runs.back().report;
-    std::cout << q.points << " | " << seconds_text(r.median) << " | " << r.runs.size() << " | "
+    std::cout << q.points << " | " << seconds_text(r.median) << " | "
+              << seconds_text(r.cpu_median) << " | " << r.runs.size() << " | "
               << fmt("%.0f", r.rss_mb) << " | " << q.passes << (q.cap_hit ? " (cap)" : "") << " | "
               << q.visits << " | " << q.fits << " | " << q.curves << " (" << q.closed << ") | "
               << q.on_curves << " | " << q.removed << " |\n";
@@ -353,7 +363,8 @@ void print_markdown(const Machine& m, const Args& a, const std::vector<Row>& row
 
 void print_json(const Machine& m, const Args& a, const std::vector<Row>& rows) {
   std::cout << "{\"machine\": {\"cores\": " << m.cores << ", \"cpu\": " << json_string(m.cpu)
-            << ", \"ram_gib\": " << fmt("%.2f", m.ram_gib) << "},\n \"version\": "
+            << ", \"ram_gib\": " << fmt("%.2f", m.ram_gib)
+            << ", \"load\": " << json_string(m.load) << "},\n \"version\": "
             << json_string(version()) << ", \"threads_option\": " << a.threads
             << ", \"denoise\": " << (a.denoise ? "true" : "false") << ", \"seed\": " << a.seed
             << ",\n \"rows\": [";
@@ -368,7 +379,7 @@ void print_json(const Machine& m, const Args& a, const std::vector<Row>& rows) {
       std::cout << ", \"seconds\": " << fmt("%.6g", r.median) << ", \"times\": [";
       for (std::size_t j = 0; j < r.runs.size(); ++j)
         std::cout << (j ? ", " : "") << fmt("%.6g", r.runs[j].report.seconds);
-      std::cout << "], \"points\": " << q.points << ", \"passes\": " << q.passes
+      std::cout << "], \"cpu_seconds\": " << fmt("%.6g", r.cpu_median) << ", \"points\": " << q.points << ", \"passes\": " << q.passes
                 << ", \"pass_cap_hit\": " << (q.cap_hit ? "true" : "false")
                 << ", \"visits\": " << q.visits << ", \"fits\": " << q.fits
                 << ", \"threads\": " << q.threads << ", \"curves\": " << q.curves
@@ -402,7 +413,7 @@ int main(int argc, char** argv) {
     std::string skip;  // set once a size of this case went over budget or failed
     for (std::size_t n : sizes) {
       if (!skip.empty()) {
-        rows.push_back(Row{name, n, skip, {}, 0.0, 0.0});
+        rows.push_back(Row{name, n, skip, {}, 0.0, 0.0, 0.0});
         continue;
       }
       if (!a.json) std::cerr << "scaling: " << name << " N=" << n << " ..." << std::endl;
