@@ -87,10 +87,10 @@ def median(v):
 
 first = json.loads(subprocess.run([bin_a, "--json", "--n", "3", "--case", "circle", "--repeat", "1"],
                                   capture_output=True, text=True, check=True).stdout)["machine"]
-print(f"machine: {first['cores']} cores (nproc), {first['cpu']}, {first['ram_gib']:.1f} GiB RAM")
+print(f"machine: {first['cores']} cores (nproc), {first['cpu']}, {first['ram_gib']:.1f} GiB RAM, load average {first.get('load', '?')}")
 print(f"A = {rev_a}, B = {rev_b}; runs alternate A, B per repeat; extra flags: {' '.join(passthrough) or 'none'}\n")
-print("| case | N | A time (s) | B time (s) | B/A time | A RSS (MB) | B RSS (MB) | A visits | B visits | A curves | B curves | runs |")
-print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+print("| case | N | A time (s) | B time (s) | B/A time | B/A CPU | A RSS (MB) | B RSS (MB) | A visits | B visits | A curves | B curves | runs |")
+print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
 for case in opts["--case"].split(","):
     skip = None
     for n in sizes:
@@ -111,8 +111,10 @@ for case in opts["--case"].split(","):
             skip = "skipped (previous size failed)"
             continue
         ta, tb = median([r["seconds"] for r in ra]), median([r["seconds"] for r in rb])
+        ca, cb = median([r["cpu_seconds"] for r in ra]), median([r["cpu_seconds"] for r in rb])
         ratio = tb / ta if ta > 0 else math.inf
-        print(f"| {case} | {n} | {ta:.4g} | {tb:.4g} | {ratio:.3f} | "
+        cpu_ratio = cb / ca if ca > 0 else math.inf
+        print(f"| {case} | {n} | {ta:.4g} | {tb:.4g} | {ratio:.3f} | {cpu_ratio:.3f} | "
               f"{max(r['rss_mb'] for r in ra):.0f} | {max(r['rss_mb'] for r in rb):.0f} | "
               f"{a['visits']} | {b['visits']} | {a['curves']} ({a['closed']}) | "
               f"{b['curves']} ({b['closed']}) | {len(ra)} |", flush=True)
