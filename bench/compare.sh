@@ -114,7 +114,7 @@ for case in opts["--case"].split(","):
         ca, cb = median([r["cpu_seconds"] for r in ra]), median([r["cpu_seconds"] for r in rb])
         ratio = tb / ta if ta > 0 else math.inf
         cpu_ratio = cb / ca if ca > 0 else math.inf
-        print(f"| {case} | {n} | {ta:.4g} | {tb:.4g} | {ratio:.3f} | {cpu_ratio:.3f} | "
+        print(f"| {case} | {n} | {ta:.4g} | {tb:.4g} | {ratio:.3g} | {cpu_ratio:.3g} | "
               f"{max(r['rss_mb'] for r in ra):.0f} | {max(r['rss_mb'] for r in rb):.0f} | "
               f"{a['visits']} | {b['visits']} | {a['curves']} ({a['closed']}) | "
               f"{b['curves']} ({b['closed']}) | {len(ra)} |", flush=True)
