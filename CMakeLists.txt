@@ -13,6 +13,19 @@ option(FITCONNECT_BUILD_TESTS "Build the tests" ON)
 option(FITCONNECT_BUILD_CLI "Build the fitconnect command-line tool" ON)
 option(FITCONNECT_BUILD_BENCH "Build the benchmarks" ON)
 option(FITCONNECT_BUILD_RENDER "Build the cairo renderer" ON)
+# libFuzzer harnesses under fuzz/ (clang only; scripts/fuzz.sh configures build-fuzz/ with it).
+option(FITCONNECT_BUILD_FUZZ "Build the libFuzzer harnesses (requires clang)" OFF)
+if(FITCONNECT_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "FITCONNECT_BUILD_FUZZ needs clang as CMAKE_CXX_COMPILER (libFuzzer), "
+                        "e.g. -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  # Every target is instrumented for coverage and checked by ASan and UBSan; the harnesses add
+  # libFuzzer's main (fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 # The Python module is on by default when pybind11 and an interpreter with headers and NumPy are
 # found. Pick the interpreter with -DPython3_EXECUTABLE=/path/to/python3 (scripts/setup.sh passes
 # Debian's /usr/bin/python3, since the first python3 on PATH may lack NumPy).
@@ -79,6 +92,9 @@ if(FITCONNECT_BUILD_PYTHON)
 endif()
 if(FITCONNECT_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(FITCONNECT_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # ---- install(EXPORT): find_package(fitconnect) for consumer projects ----
