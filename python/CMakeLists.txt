@@ -36,12 +36,25 @@ if(FITCONNECT_BUILD_TESTS)
   if(TARGET fitconnect_cli)
     list(APPEND _env FITCONNECT_CLI=$<TARGET_FILE:fitconnect_cli>)
   endif()
+  # In a sanitizer build (preset asan) the extension module needs the ASan runtime loaded first
+  # into the (uninstrumented) interpreter; Python's own allocations are not leak-checked.
+  if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+                    OUTPUT_VARIABLE _libasan OUTPUT_STRIP_TRAILING_WHITESPACE)
+    set(_preload ${_libasan})
+    if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*undefined")
+      execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so
+                      OUTPUT_VARIABLE _libubsan OUTPUT_STRIP_TRAILING_WHITESPACE)
+      string(APPEND _preload ":${_libubsan}")
+    endif()
+    list(APPEND _env LD_PRELOAD=${_preload} ASAN_OPTIONS=detect_leaks=0:abort_on_error=1)
+  endif()
   foreach(file IN LISTS _test_files)
     get_filename_component(name ${file} NAME_WE)
     add_test(NAME python.${name}
       COMMAND ${Python3_EXECUTABLE} -m pytest -q -ra -p no:cacheprovider
               ${CMAKE_CURRENT_SOURCE_DIR}/tests/${file}
       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-    set_tests_properties(python.${name} PROPERTIES ENVIRONMENT "${_env}")
+    set_tests_properties(python.${name} PROPERTIES ENVIRONMENT "${_env}" LABELS python)
   endforeach()
 endif()

@@ -5,6 +5,8 @@
 #   SKIP_APT=1 scripts/setup.sh build only
 #   PYTHON=/path/to/python3 scripts/setup.sh   build the Python module for another interpreter
 #                                             (default: Debian's /usr/bin/python3, which has NumPy)
+# clang and libclang-rt-14-dev are for the libFuzzer harnesses (scripts/fuzz.sh); the sanitizer
+# build (scripts/sanitize.sh) uses gcc's ASan/UBSan runtimes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -14,6 +16,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcairo2-dev
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
+  clang libclang-rt-14-dev
 )
 
 if [[ "${SKIP_APT:-0}" != 1 ]]; then

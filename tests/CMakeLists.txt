@@ -85,7 +85,7 @@ if(TARGET fitconnect_cli)
   fitconnect_cli_test(cli_unknown_output_extension ARGS reconstruct|${D}/circle.xy|${HNN}|-o|${D}/out.png
     CODE 2 STDERR "cannot tell the output format from '.*out.png'")
   fitconnect_cli_test(cli_max_points ARGS reconstruct|${D}/circle.xy|${HNN}|--max-points|10
-    CODE 2 STDERR "1000 points, more than --max-points 10")
+    CODE 2 STDERR "circle.xy:12: more than the limit of 10 points \\(ReadOptions::max_points, CLI --max-points\\)")
 
   # HNN-Crust end to end (issue 2 "Done when"): right number of closed curves, each visiting
   # every sample once, in order.
@@ -159,6 +159,8 @@ add_test(NAME find_package_consumer
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/find_package_consumer
           "-DGENERATOR=${CMAKE_GENERATOR}" -DCXX=${CMAKE_CXX_COMPILER} -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+          # a sanitizer build (preset asan) needs the same flags in the consumer to link
+          "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DLINK_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/find_package/run.cmake)
 set_tests_properties(find_package_consumer PROPERTIES PASS_REGULAR_EXPRESSION "consumer ok: fitconnect"
                      TIMEOUT 300)
@@ -208,3 +210,4 @@ endif()
 fitconnect_add_test(fitconnect_test fitconnect_test.cpp)
 fitconnect_add_test(fitconnect_data_test fitconnect_data_test.cpp)
 fitconnect_add_test(connect_stages_test connect_stages_test.cpp)
+fitconnect_add_test(hostile_test hostile_test.cpp)

@@ -78,7 +78,8 @@ int run(const ReconstructArgs& a) {
     picture = picture_options(a.picture, std::filesystem::path(a.input).filename().string());
   }
 #endif
-  const std::vector<Point> points = read_points(a.input);
+  // The reader stops at the limit, so an oversized file fails before its points are all stored.
+  const std::vector<Point> points = read_points(a.input, ReadOptions{.max_points = options.max_points});
   if (points.size() > options.max_points)
     throw InvalidInput(a.input + ": " + std::to_string(points.size()) +
                        " points, more than --max-points " + std::to_string(options.max_points));

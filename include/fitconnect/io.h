@@ -7,6 +7,7 @@
 /// Result files: JSON (schema in docs/formats.md), OBJ, XY blocks, SVG, GeoJSON.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <iosfwd>
 #include <span>
@@ -21,12 +22,22 @@ namespace fitconnect {
 /// Output formats of write_result().
 enum class Format { json, obj, xy, svg, geojson };
 
+/// Limits of the point readers.
+struct ReadOptions {
+  /// More points than this are refused with InvalidInput as soon as the reader sees them (a PLY
+  /// header's count is checked before anything is allocated). Same default as Options::max_points.
+  std::uint64_t max_points = 50'000'000;
+};
+
 /// \brief Reads a point file (text or PLY, detected from its first bytes); "-" reads stdin.
+/// Memory: the file's bytes plus 16 bytes per point.
 /// \throw IoError if the file cannot be opened or read; InvalidInput (file:line: reason) if its
-/// contents are malformed, a coordinate is not finite, or it holds no point.
-std::vector<Point> read_points(const std::filesystem::path& path);
+/// contents are malformed, a coordinate is not finite, it holds no point, or more points than
+/// options.max_points.
+std::vector<Point> read_points(const std::filesystem::path& path, const ReadOptions& options = {});
 /// \brief Reads points from a stream; `name` is used in error messages.
-std::vector<Point> read_points(std::istream& in, const std::string& name);
+std::vector<Point> read_points(std::istream& in, const std::string& name,
+                               const ReadOptions& options = {});
 
 /// The format for an output path's extension (.json .obj .xy .txt .svg .geojson); throws
 /// InvalidInput for an unknown extension.

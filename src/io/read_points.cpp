@@ -58,11 +58,13 @@ NumberStatus parse_double(std::string_view token, double& value) {
   return NumberStatus::ok;
 }
 
-/// Splits a line into fields separated by spaces, tabs or one comma (with optional spaces).
-std::vector<std::string_view> split_fields(std::string_view line) {
+/// Splits a line into fields separated by spaces, tabs or one comma (with optional spaces),
+/// stopping after max_fields (a 10 MB line of extra columns must not become millions of views).
+std::vector<std::string_view> split_fields(std::string_view line,
+                                           std::size_t max_fields = std::size_t(-1)) {
   std::vector<std::string_view> fields;
   std::size_t i = 0;
-  while (i < line.size()) {
+  while (i < line.size() && fields.size() < max_fields) {
     while (i < line.size() && is_space(line[i])) ++i;
     if (i >= line.size()) break;
     std::size_t j = i;
@@ -76,7 +78,13 @@ std::vector<std::string_view> split_fields(std::string_view line) {
   return fields;
 }
 
-std::vector<Point> read_text(std::string_view data, const std::string& name) {
+[[noreturn]] void too_many(const std::string& where, std::uint64_t max_points) {
+  throw InvalidInput(where + ": more than the limit of " + std::to_string(max_points) +
+                     " points (ReadOptions::max_points, CLI --max-points)");
+}
+
+std::vector<Point> read_text(std::string_view data, const std::string& name,
+                             std::uint64_t max_points) {
   std::vector<Point> points;
   bool header_allowed = true;  // only the first content line may be a non-numeric header
   std::size_t line_no = 0;
@@ -91,7 +99,7 @@ std::vector<Point> read_text(std::string_view data, const std::string& name) {
       line = line.substr(0, hash);
     line = trim(line);
     if (line.empty()) continue;
-    const auto fields = split_fields(line);
+    const auto fields = split_fields(line, 2);  // extra columns are ignored
     double xy[2] = {0, 0};
     const NumberStatus first = parse_double(fields[0], xy[0]);
     if (header_allowed && first == NumberStatus::not_a_number) {  // e.g. "x,y" atop a CSV file
@@ -108,6 +116,7 @@ std::vector<Point> read_text(std::string_view data, const std::string& name) {
         fail(name, line_no, "not a number", fields[c].empty() ? line : fields[c]);
       if (!std::isfinite(xy[c])) fail(name, line_no, "coordinate is NaN or infinite", fields[c]);
     }
+    if (points.size() >= max_points) too_many(name + ":" + std::to_string(line_no), max_points);
     points.push_back({xy[0], xy[1]});
   }
   if (points.empty())
@@ -219,7 +228,8 @@ double read_binary(const char* p, PlyType t) {
 
 class PlyReader {
  public:
-  PlyReader(std::string_view data, const std::string& name) : data_(data), name_(name) {}
+  PlyReader(std::string_view data, const std::string& name, std::uint64_t max_points)
+      : data_(data), name_(name), max_points_(max_points) {}
 
   std::vector<Point> read() {
     parse_header();
@@ -238,6 +248,7 @@ class PlyReader {
  private:
   std::string_view data_;
   const std::string& name_;
+  std::uint64_t max_points_;
   std::size_t pos_ = 0;
   std::size_t line_ = 0;        // lines completed so far
   std::size_t token_line_ = 0;  // ascii: the line of the last token read
@@ -266,7 +277,7 @@ class PlyReader {
     for (;;) {
       if (!next_line(line))
         throw InvalidInput(name_ + ": PLY header has no 'end_header' line (truncated file?)");
-      const auto words = split_fields(trim(line));
+      const auto words = split_fields(trim(line), 6);  // no header line needs more than 5
       if (words.empty() || words[0] == "comment" || words[0] == "obj_info") continue;
       if (words[0] == "end_header") break;
       if (words[0] == "format") {
@@ -407,7 +418,8 @@ class PlyReader {
   }
 
   std::vector<Point> read_vertices(const PlyElement& e) {
-    check_count(e);
+    check_count(e);  // a count the file cannot hold is a lie, whatever the limit
+    if (e.count > max_points_) too_many(name_ + ":" + std::to_string(e.header_line), max_points_);
     std::vector<Point> points;
     points.reserve(static_cast<std::size_t>(e.count));
     for (std::uint64_t i = 0; i < e.count; ++i) {
@@ -436,29 +448,31 @@ bool is_ply(std::string_view data) {
   return data.starts_with("ply\n") || data.starts_with("ply\r\n") || data == "ply";
 }
 
-std::vector<Point> read_points_from(std::string_view data, const std::string& name) {
+std::vector<Point> read_points_from(std::string_view data, const std::string& name,
+                                    const ReadOptions& options) {
   if (data.starts_with("\xEF\xBB\xBF")) data.remove_prefix(3);  // UTF-8 byte order mark
-  if (is_ply(data)) return PlyReader(data, name).read();
-  return read_text(data, name);
+  if (is_ply(data)) return PlyReader(data, name, options.max_points).read();
+  return read_text(data, name, options.max_points);
 }
 
 }  // namespace
 
-std::vector<Point> read_points(std::istream& in, const std::string& name) {
+std::vector<Point> read_points(std::istream& in, const std::string& name,
+                               const ReadOptions& options) {
   std::string data{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   if (in.bad()) throw IoError(name + ": read error");
-  return read_points_from(data, name);
+  return read_points_from(data, name, options);
 }
 
-std::vector<Point> read_points(const std::filesystem::path& path) {
-  if (path == "-") return read_points(std::cin, "<stdin>");
+std::vector<Point> read_points(const std::filesystem::path& path, const ReadOptions& options) {
+  if (path == "-") return read_points(std::cin, "<stdin>", options);
   const std::string name = path.string();
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw IoError(name + ": no such file");
   if (std::filesystem::is_directory(path, ec)) throw IoError(name + ": is a folder, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError(name + ": cannot open for reading (" + std::strerror(errno) + ")");
-  return read_points(in, name);
+  return read_points(in, name, options);
 }
 
 }  // namespace fitconnect
