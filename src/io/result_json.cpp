@@ -151,7 +151,7 @@ Result parse_result_json(std::string_view text, const std::string& name) {
   Json doc;
   try {
     doc = Json::parse(text.begin(), text.end());
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {  // parse_error, and out_of_range for e.g. 9e5554
     throw InvalidInput(name + ": not valid JSON (" + e.what() + ")");
   }
   if (!doc.is_object()) bad(name, "document", "expected a JSON object");
@@ -162,6 +162,10 @@ Result parse_result_json(std::string_view text, const std::string& name) {
   const std::uint64_t n =
       count(member(doc, "input_count", name, "document"), name, "\"input_count\"");
   if (n >= Sample::none) bad(name, "\"input_count\"", "too large");
+  // Every index below input_count is listed in "curves" or "removed" (a few bytes each), so a
+  // count beyond the document's length is a lie; refuse it before allocating the samples.
+  if (n > text.size())
+    bad(name, "\"input_count\"", std::to_string(n) + " is more than the document can list");
 
   Result r;
   r.samples.resize(static_cast<std::size_t>(n));
