@@ -120,6 +120,17 @@ if(TARGET fitconnect_cli)
     STDERR "lying.ply:3: PLY header declares 4000000000 'vertex' elements, but only 8 bytes follow")
   fitconnect_cli_test(cli_ply_truncated ARGS reconstruct|${D}/truncated.ply CODE 2
     STDERR "truncated.ply:[0-9]+: PLY header declares 64 .*truncated file or wrong count")
+  # Hostile files (issue 9; the library-level cases are in hostile_test.cpp).
+  fitconnect_cli_test(cli_nul_bytes ARGS reconstruct|${D}/nul.xy CODE 2
+    STDERR "nul.xy:3: not a number: '3\\?'\n$")
+  fitconnect_cli_test(cli_invalid_utf8 ARGS reconstruct|${D}/bad_utf8.xy CODE 2
+    STDERR "bad_utf8.xy:2: not a number: '\\?")
+  fitconnect_cli_test(cli_10mb_line ARGS reconstruct|${D}/long_line.xy CODE 2
+    STDERR "long_line.xy:2: expected two coordinates 'x y', found one: 'z+\\.\\.\\.'\n$")
+  fitconnect_cli_test(cli_10mb_comment ARGS reconstruct|${D}/long_comment.xy|${HNN}
+    STDOUT "64 points -> 1 curve \\(1 closed")
+  fitconnect_cli_test(cli_ply_max_points ARGS reconstruct|${D}/small_circle.ply|--max-points|10 CODE 2
+    STDERR "small_circle.ply:3: more than the limit of 10 points")
   fitconnect_cli_test(cli_output_in_missing_folder
     ARGS reconstruct|${D}/small_circle.xy|${HNN}|-o|${D}/no_such_folder/out.json CODE 2
     STDERR "folder '.*no_such_folder' does not exist" CHECK "absent|${D}/no_such_folder")

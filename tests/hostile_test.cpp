@@ -206,7 +206,7 @@ TEST(Hostile, NulBytesAndInvalidUtf8AreClearErrors) {
   EXPECT_NE(read_error("1 1\n" + std::string(4096, '\0')).find("hostile:2: expected two coordinates"),
             std::string::npos);
   const std::string e2 = read_error("0 0\n\xff\xfe 1\n2 \xc3\x28\n");
-  EXPECT_NE(e2.find("hostile:2: not a number"), std::string::npos) << e2;
+  EXPECT_NE(e2.find("hostile:2: not a number: '?\?'"), std::string::npos) << e2;
   // Only the first content line may be a header; bytes that are not text end there.
   EXPECT_NE(read_error("\x80\x81\x82\n\xff 1\n").find("hostile:2: not a number"), std::string::npos);
 }
@@ -362,6 +362,16 @@ TEST(Hostile, ResultJsonLyingInputCountIsRefusedBeforeAllocating) {
                          R"("curves":[],"removed":[0,1],)" + kStats + "}";
   std::istringstream in(ok);
   EXPECT_EQ(read_result_json(in, "ok.json").samples.size(), 2u);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(Hostile, ErrorMessagesArePrintableAscii) {
+  const std::string e = read_error(std::string("0 0\n\xff\xfe\x01\x7f\xc3\xa9 1\n"));
+  EXPECT_NE(e.find("hostile:2: not a number: '" + std::string(6, '?') + "'"), std::string::npos) << e;
+  for (char c : e) EXPECT_TRUE(c >= 0x20 && c < 0x7f) << static_cast<int>(c);
 }
 
 }  // namespace

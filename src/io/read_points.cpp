@@ -19,14 +19,15 @@ namespace fitconnect {
 namespace {
 
 /// Longest excerpt of offending text quoted in a message: a binary file fed to the text reader
-/// must not flood the terminal.
+/// must not flood the terminal. Control bytes and non-ASCII bytes (possibly invalid UTF-8) are
+/// shown as '?', so a message is always printable ASCII.
 constexpr std::size_t kMaxQuoted = 60;
 
 std::string quoted(std::string_view text) {
   std::string out;
   for (char c : text.substr(0, kMaxQuoted)) {
     const auto u = static_cast<unsigned char>(c);
-    out += (u < 0x20 || u == 0x7f) ? '?' : c;
+    out += (u < 0x20 || u >= 0x7f) ? '?' : c;
   }
   if (text.size() > kMaxQuoted) out += "...";
   return "'" + out + "'";

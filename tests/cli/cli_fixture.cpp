@@ -73,6 +73,12 @@ void make(const fs::path& dir) {
   write(dir / "bad_line.xy", "0 0\n1 0\n# comment\n1 oops\n");
   write(dir / "nan.xy", "0 0\n1 0\nnan 1\n");
   write(dir / "inf.xy", "0 0\n1 inf\n");
+  // Hostile files (issue 9): NUL bytes, invalid UTF-8, a 10 MB line, many identical points.
+  write(dir / "nul.xy", std::string("0 0\n1 2\n3\0 4\n", 13));
+  write(dir / "bad_utf8.xy", "0 0\n\xff\xfe 1\n");
+  write(dir / "long_line.xy", "0 0\n" + std::string(10u << 20, 'z') + "\n1 1\n");
+  write(dir / "long_comment.xy",
+        "# " + std::string(10u << 20, 'c') + "\n" + xy_lines(test::named_shapes("small_circle").points));
   write(dir / "one.xy", "3 4\n");
   write(dir / "two.xy", "0 0\n3 4\n");
   write(dir / "same.xy", "2 2\n2 2\n2 2\n2 2\n2 2\n");
