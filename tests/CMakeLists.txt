@@ -92,7 +92,7 @@ if(TARGET fitconnect_cli)
   fitconnect_cli_test(cli_unknown_output_extension ARGS reconstruct|${D}/circle.xy|${HNN}|-o|${D}/out.png
     CODE 2 STDERR "cannot tell the output format from '.*out.png'")
   fitconnect_cli_test(cli_max_points ARGS reconstruct|${D}/circle.xy|${HNN}|--max-points|10
-    CODE 2 STDERR "1000 points, more than --max-points 10")
+    CODE 2 STDERR "circle.xy:12: more than the limit of 10 points \\(ReadOptions::max_points, CLI --max-points\\)")
 
   # HNN-Crust end to end (issue 2 "Done when"): right number of closed curves, each visiting
   # every sample once, in order.
@@ -127,6 +127,17 @@ if(TARGET fitconnect_cli)
     STDERR "lying.ply:3: PLY header declares 4000000000 'vertex' elements, but only 8 bytes follow")
   fitconnect_cli_test(cli_ply_truncated ARGS reconstruct|${D}/truncated.ply CODE 2
     STDERR "truncated.ply:[0-9]+: PLY header declares 64 .*truncated file or wrong count")
+  # Hostile files (issue 9; the library-level cases are in hostile_test.cpp).
+  fitconnect_cli_test(cli_nul_bytes ARGS reconstruct|${D}/nul.xy CODE 2
+    STDERR "nul.xy:3: not a number: '3\\?'\n$")
+  fitconnect_cli_test(cli_invalid_utf8 ARGS reconstruct|${D}/bad_utf8.xy CODE 2
+    STDERR "bad_utf8.xy:2: not a number: '\\?")
+  fitconnect_cli_test(cli_10mb_line ARGS reconstruct|${D}/long_line.xy CODE 2
+    STDERR "long_line.xy:2: expected two coordinates 'x y', found one: 'z+\\.\\.\\.'\n$")
+  fitconnect_cli_test(cli_10mb_comment ARGS reconstruct|${D}/long_comment.xy|${HNN}
+    STDOUT "64 points -> 1 curve \\(1 closed")
+  fitconnect_cli_test(cli_ply_max_points ARGS reconstruct|${D}/small_circle.ply|--max-points|10 CODE 2
+    STDERR "small_circle.ply:3: more than the limit of 10 points")
   fitconnect_cli_test(cli_output_in_missing_folder
     ARGS reconstruct|${D}/small_circle.xy|${HNN}|-o|${D}/no_such_folder/out.json CODE 2
     STDERR "folder '.*no_such_folder' does not exist" CHECK "absent|${D}/no_such_folder")
@@ -170,6 +181,8 @@ add_test(NAME find_package_consumer
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/find_package_consumer
           "-DGENERATOR=${CMAKE_GENERATOR}" -DCXX=${CMAKE_CXX_COMPILER} -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+          # a sanitizer build (preset asan) needs the same flags in the consumer to link
+          "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DLINK_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/find_package/run.cmake)
 set_tests_properties(find_package_consumer PROPERTIES PASS_REGULAR_EXPRESSION "consumer ok: fitconnect"
                      TIMEOUT 300)
@@ -304,3 +317,4 @@ if(TARGET fitconnect_cli AND COMMAND fitconnect_cli_test)
   fitconnect_cli_test(cli_eval_bad_tolerance ARGS eval|${S}/clean_out.json|--truth|${S}/clean_truth.json|--tolerance|0
     CODE 2 STDERR "--tolerance" REQUIRES cli_pipeline_result)
 endif()
+fitconnect_add_test(hostile_test hostile_test.cpp)
