@@ -54,7 +54,9 @@ TEST(FitState, ConditionThreeMatchesItsAngularForm) {
       const bool expected = 2 * ra + rb < 2 * std::numbers::pi - 1e-9 && ra + 2 * rb < 2 * std::numbers::pi - 1e-9;
       const bool boundary = std::abs(2 * ra + rb - 2 * std::numbers::pi) < 1e-6 ||
                             std::abs(ra + 2 * rb - 2 * std::numbers::pi) < 1e-6;
-      if (!boundary) EXPECT_EQ(f.conforming, expected) << "a " << a << " b " << b;
+      if (!boundary) {
+        EXPECT_EQ(f.conforming, expected) << "a " << a << " b " << b;
+      }
     }
   }
 }

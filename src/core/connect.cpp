@@ -61,9 +61,13 @@ namespace {
 /// Purge(x, s) (F6): cut every fixed curve point in L_s(x) that is not on x's own chain.
 void purge(ConnectState& st, std::uint32_t x, int s) {
   const std::vector<std::uint32_t> list = st.fit[x].side[s];
-  const auto walked = chain(st, x, s, list);
+  // Collect first: unlinking changes the links the walk follows (and the marks are scratch).
+  const std::uint32_t walked = mark_chain(st, x, s, list);
+  std::vector<std::uint32_t> foreign;
   for (std::uint32_t y : list)
-    if (is_on_curve(st.state[y]) && !contains(walked, y)) unlink_all(st, y);
+    if (is_on_curve(st.state[y]) && !st.chain_marks.has(y, walked)) foreign.push_back(y);
+  for (std::uint32_t y : foreign)
+    if (is_on_curve(st.state[y])) unlink_all(st, y);  // an earlier cut may have freed it already
 }
 
 /// F: UpdateFarthestConsistentNeighbors and the rules that follow it (§5.4 F1-F7).
@@ -160,23 +164,26 @@ void remove_if_inside_edge(ConnectState& st, std::uint32_t p) {
   auto fixed = [&](std::uint32_t x) {
     return st.state[x] == State::curve || st.state[x] == State::corner;
   };
-  auto clear_before = [&](const std::vector<std::uint32_t>& list, std::size_t end) {
-    for (std::size_t j = 0; j < end; ++j)
-      if (st.state[list[j]] != State::removed && st.state[list[j]] != State::unvisited) return false;
-    return true;
+  // "Every point before a (in L0) and before b (in L1) is REMOVED or UNVISITED" is a prefix
+  // property: find where each list stops being clear once and mark L1 up to there (O(k)).
+  auto clear_prefix = [&](const std::vector<std::uint32_t>& list) {
+    std::size_t j = 0;
+    while (j < list.size() && (st.state[list[j]] == State::removed || st.state[list[j]] == State::unvisited))
+      ++j;
+    return j;  // list[0..j) are clear
   };
-  for (std::size_t ai = 0; ai < l0.size(); ++ai) {
+  const std::size_t clear0 = clear_prefix(l0), clear1 = clear_prefix(l1);
+  const std::uint32_t in_l1 = st.side_marks.fresh();
+  for (std::size_t j = 0; j < l1.size() && j <= clear1; ++j) st.side_marks.stamp[l1[j]] = in_l1;
+  for (std::size_t ai = 0; ai < l0.size() && ai <= clear0; ++ai) {
     const std::uint32_t a = l0[ai];
     if (!fixed(a)) continue;
     for (std::uint32_t b : st.links[a]) {
-      if (b == kNone || !fixed(b)) continue;
-      const int bi = st.fit[p].rank_in(1, b);
-      if (bi < 0) continue;
-      if (clear_before(l0, ai) && clear_before(l1, static_cast<std::size_t>(bi))) {
-        unlink_all(st, p);
-        st.set_state(p, State::removed);
-        return;
-      }
+      if (b == kNone || !fixed(b) || !st.side_marks.has(b, in_l1)) continue;
+      // b is in L1 at a rank <= clear1, so everything before it is clear, as before a.
+      unlink_all(st, p);
+      st.set_state(p, State::removed);
+      return;
     }
   }
 }
@@ -262,7 +269,10 @@ ConnectState::ConnectState(const NeighborIndex& idx, std::unique_ptr<VisitSchedu
       state(idx.size(), State::unvisited),
       links(idx.size(), {kNone, kNone}),
       referrers(idx.size()),
-      pending(std::move(schedule)) {}
+      pending(std::move(schedule)) {
+  side_marks.stamp.assign(idx.size(), 0);
+  chain_marks.stamp.assign(idx.size(), 0);
+}
 
 void ConnectState::set_state(std::uint32_t p, State s) {
   if (state[p] == s) return;
@@ -303,17 +313,39 @@ void unlink_all(ConnectState& st, std::uint32_t p) {
   st.affected.insert(p);
 }
 
-std::vector<std::uint32_t> chain(const ConnectState& st, std::uint32_t p, int i,
-                                 const std::vector<std::uint32_t>& side_list) {
-  std::vector<std::uint32_t> out;
+namespace {
+
+/// The walk of §4.4; calls visit(x) for each point walked.
+template <class Visit>
+void walk_chain(const ConnectState& st, std::uint32_t p, int i,
+                const std::vector<std::uint32_t>& side_list, Visit&& on_point) {
+  const std::uint32_t in_side = st.side_marks.fresh();
+  for (std::uint32_t x : side_list) st.side_marks.stamp[x] = in_side;
   std::uint32_t prev = p, cur = st.links[p][i];
-  while (cur != kNone && cur != p && out.size() < side_list.size() && contains(side_list, cur)) {
-    out.push_back(cur);
+  std::size_t walked = 0;
+  while (cur != kNone && cur != p && walked < side_list.size() && st.side_marks.has(cur, in_side)) {
+    on_point(cur);
+    ++walked;
     const std::uint32_t next = st.links[cur][0] == prev ? st.links[cur][1] : st.links[cur][0];
     prev = cur;
     cur = next;
   }
+}
+
+}  // namespace
+
+std::vector<std::uint32_t> chain(const ConnectState& st, std::uint32_t p, int i,
+                                 const std::vector<std::uint32_t>& side_list) {
+  std::vector<std::uint32_t> out;
+  walk_chain(st, p, i, side_list, [&](std::uint32_t x) { out.push_back(x); });
   return out;
+}
+
+std::uint32_t mark_chain(const ConnectState& st, std::uint32_t p, int i,
+                         const std::vector<std::uint32_t>& side_list) {
+  const std::uint32_t tag = st.chain_marks.fresh();
+  walk_chain(st, p, i, side_list, [&](std::uint32_t x) { st.chain_marks.stamp[x] = tag; });
+  return tag;
 }
 
 bool is_consistent(const ConnectState& st, std::uint32_t n) {
@@ -328,9 +360,9 @@ bool is_consistent(const ConnectState& st, std::uint32_t n) {
     if (t == kNone || st.state[t] == State::corner) continue;
     const auto& list = st.fit[n].side[i];
     if (!contains(list, t)) return false;  // rule 2: slot/side correspondence
-    const auto walked = chain(st, n, i, list);
+    const std::uint32_t walked = mark_chain(st, n, i, list);
     for (std::uint32_t x : list)  // rule 3: every fixed point on this side is on n's chain
-      if (is_on_curve(st.state[x]) && !contains(walked, x)) return false;
+      if (is_on_curve(st.state[x]) && !st.chain_marks.has(x, walked)) return false;
   }
   return true;
 }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <algorithm>
 #include <functional>
 #include <memory>
 #include <set>
@@ -40,6 +41,21 @@ struct ConnectCounters {
   bool stalled = false;  ///< a whole pass changed nothing; the loop stopped (REF would spin)
 };
 
+/// Stamps on samples, so that "is x in this set" costs O(1) for sets rebuilt over and over (the
+/// side list and chain of a walk): a set is the samples whose stamp equals its tag.
+struct SampleMarks {
+  std::vector<std::uint32_t> stamp;
+  std::uint32_t current = 0;
+  std::uint32_t fresh() {
+    if (++current == 0) {  // wrapped: clear and restart
+      std::fill(stamp.begin(), stamp.end(), 0u);
+      current = 1;
+    }
+    return current;
+  }
+  [[nodiscard]] bool has(std::uint32_t x, std::uint32_t tag) const { return stamp[x] == tag; }
+};
+
 /// Everything the visit loop knows about the samples.
 struct ConnectState {
   ConnectState(const NeighborIndex& index, std::unique_ptr<VisitSchedule> schedule);
@@ -55,6 +71,8 @@ struct ConnectState {
   std::set<std::uint32_t> affected;                  ///< Q of the current visit
   ConnectCounters counters;
   bool changed = false;  ///< some state or link changed during the current pass
+  mutable SampleMarks side_marks;   ///< scratch for chain walks (membership in a side list)
+  mutable SampleMarks chain_marks;  ///< scratch for chain walks (membership in the chain)
 
   [[nodiscard]] std::size_t size() const { return state.size(); }
   [[nodiscard]] int degree(std::uint32_t p) const { return detail::degree(links, p); }
@@ -81,6 +99,11 @@ void unlink_all(ConnectState& st, std::uint32_t p);
 /// `side_list` is the side list to stay in (normally L_i(p)). Returns the points visited.
 std::vector<std::uint32_t> chain(const ConnectState& st, std::uint32_t p, int i,
                                  const std::vector<std::uint32_t>& side_list);
+
+/// Chain(p, i) as a set: marks the walked points in st.chain_marks and returns their tag (O(k),
+/// where the vector form with list searches was O(k^2)). Valid until the next walk.
+std::uint32_t mark_chain(const ConnectState& st, std::uint32_t p, int i,
+                         const std::vector<std::uint32_t>& side_list);
 
 /// True for CURVE, TERMINUS and CORNER: points fixed on a curve.
 inline bool is_on_curve(State s) {

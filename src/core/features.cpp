@@ -17,9 +17,6 @@ std::uint32_t other_partner(const ConnectState& st, std::uint32_t at, std::uint3
   return kNone;
 }
 
-bool contains(const std::vector<std::uint32_t>& v, std::uint32_t x) {
-  return std::find(v.begin(), v.end(), x) != v.end();
-}
 
 }  // namespace
 
@@ -46,9 +43,9 @@ bool terminus_by_inconsistency(ConnectState& st, std::uint32_t p, std::uint32_t 
   const int slot = st.slot_of(p, partner);
   if (s < 0 || slot < 0 || !st.fit[p].side[1 - s].empty()) return false;
   const auto& list = st.fit[p].side[s];
-  const auto walked = chain(st, p, slot, list);
+  const std::uint32_t walked = mark_chain(st, p, slot, list);
   const bool foreign = std::any_of(list.begin(), list.end(), [&](std::uint32_t x) {
-    return is_on_curve(st.state[x]) && !contains(walked, x);
+    return is_on_curve(st.state[x]) && !st.chain_marks.has(x, walked);
   });
   if (!foreign) return false;
   st.fit[p] = previous;
@@ -145,7 +142,12 @@ bool segments_intersect(Point a, Point b, Point c, Point d) {
 bool try_sharp_corner(ConnectState& st, std::uint32_t p) {
   const PointFit& f = st.fit[p];
   const auto pts = st.points;
-  auto in_d = [&](std::uint32_t x) { return x != kNone && f.side_of(x) >= 0; };
+  // Membership in D and in the traced runs by marks: O(1) per test (D can be large).
+  const std::uint32_t in_d_tag = st.side_marks.fresh();
+  for (const auto& list : f.side)
+    for (std::uint32_t q : list) st.side_marks.stamp[q] = in_d_tag;
+  auto in_d = [&](std::uint32_t x) { return x != kNone && st.side_marks.has(x, in_d_tag); };
+  const std::uint32_t traced_tag = st.chain_marks.fresh();
   std::vector<std::uint32_t> d;
   d.insert(d.end(), f.side[0].begin(), f.side[0].end());
   d.insert(d.end(), f.side[1].begin(), f.side[1].end());
@@ -159,13 +161,12 @@ bool try_sharp_corner(ConnectState& st, std::uint32_t p) {
     std::uint32_t exit = kNone;         // the partner outside D of the last point
   };
   std::vector<Run> open_runs;
-  std::vector<std::uint32_t> traced;
   std::vector<std::uint32_t> starts;
   for (std::uint32_t q : d)
     if (st.state[q] == State::curve) starts.push_back(q);
   std::sort(starts.begin(), starts.end());
   for (std::uint32_t m : starts) {
-    if (contains(traced, m)) continue;
+    if (st.chain_marks.has(m, traced_tag)) continue;
     std::vector<std::uint32_t> seq[2];
     bool exits[2] = {false, false};
     std::uint32_t exit_point[2] = {kNone, kNone};
@@ -188,7 +189,7 @@ bool try_sharp_corner(ConnectState& st, std::uint32_t p) {
     run.points.assign(seq[0].rbegin(), seq[0].rend());
     run.points.push_back(m);
     run.points.insert(run.points.end(), seq[1].begin(), seq[1].end());
-    traced.insert(traced.end(), run.points.begin(), run.points.end());
+    for (std::uint32_t x : run.points) st.chain_marks.stamp[x] = traced_tag;
     if (exits[0] && exits[1]) return false;  // 2. a through-run: nothing happens
     if (exits[0] == exits[1]) continue;
     if (exits[0]) std::reverse(run.points.begin(), run.points.end());
