@@ -402,6 +402,8 @@ void visit(ConnectState& st, std::uint32_t p) {
   if (st.state[p] == State::conforming) update_links(st, p);  // F
   if (st.state[p] == State::conforming || st.state[p] == State::nonconforming)
     remove_if_inside_edge(st, p);  // G
+  // G'. A deviation for speed (docs/algorithm.md): an unlinkable point the curve already passes is
+  // removed now, not after growing to the whole input.
   if (st.state[p] == State::conforming && st.degree(p) == 0 && bypassed_by_curve(st, p)) {
     st.set_state(p, State::removed);
     st.affected.insert(p);
