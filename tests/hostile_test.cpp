@@ -163,15 +163,18 @@ TEST(Hostile, MixedMagnitudesKeepEachCurve) {
     ASSERT_EQ(check_manifold(r, pts.points.size()), "") << to_string(m);
     EXPECT_EQ(check_curve_order(r, pts), "") << to_string(m);
   }
-  // Spans of 1e13 and more (a 1e-6 circle next to one at 1e12) are beyond what the curves can
-  // resolve today (docs/robustness.md): the guarantees still hold.
+  // Spans of 1e13 and more (a 1e-6 circle next to one at 1e12): the work frame only scales by a
+  // power of two (exact) and does not translate, so the tiny circle keeps all its bits.
   for (const auto& shapes : {std::vector<std::vector<Point>>{circle(200, 1.0), circle(200, 1e-6, {5, 5}),
                                                              circle(200, 1e3, {1e12, -1e12})},
                              std::vector<std::vector<Point>>{circle(200, 1.0), circle(200, 1e-6, {5, 5}),
                                                              circle(200, 1e6, {1e7, -1e7})}}) {
     const auto extreme = labelled_shapes(shapes, 10);
-    for (Method m : kMethods)
-      EXPECT_EQ(check_manifold(run(extreme.points, m), extreme.points.size()), "") << to_string(m);
+    for (Method m : kMethods) {
+      const Result r = run(extreme.points, m);
+      EXPECT_EQ(check_manifold(r, extreme.points.size()), "") << to_string(m);
+      EXPECT_EQ(check_curve_order(r, extreme), "") << to_string(m);
+    }
   }
 }
 

@@ -31,10 +31,14 @@ WorkSet make_work_set(std::span<const Point> input) {
     x0 = std::min(x0, p.x), x1 = std::max(x1, p.x);
     y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
   }
-  w.center = {0.5 * x0 + 0.5 * x1, 0.5 * y0 + 0.5 * y1};
-  // hypot of halves avoids overflow for coordinates near the double range.
+  // Scale by a power of two near the bounding-box diagonal, without translating: multiplying by
+  // 2^-e is exact, so no sample moves and small features far from the centre keep every bit
+  // (subtracting a far-away centre would round them away, ALGORITHM.md §9.5).
   const double diag = 2.0 * std::hypot(0.5 * x1 - 0.5 * x0, 0.5 * y1 - 0.5 * y0);
-  w.scale = diag > 0 && std::isfinite(diag) ? diag : 1.0;
+  int exponent = 0;
+  if (diag > 0 && std::isfinite(diag)) std::frexp(diag, &exponent);
+  w.center = {0.0, 0.0};
+  w.scale = std::ldexp(1.0, exponent);
   // Exact duplicates: sort indices by coordinates; each run maps to its smallest index.
   std::vector<std::uint32_t> order(n);
   std::iota(order.begin(), order.end(), 0u);
@@ -54,7 +58,7 @@ WorkSet make_work_set(std::span<const Point> input) {
     if (representative[i] != i) continue;
     w.unique_of[i] = static_cast<std::uint32_t>(w.points.size());
     w.original.push_back(i);
-    w.points.push_back({(input[i].x - w.center.x) / w.scale, (input[i].y - w.center.y) / w.scale});
+    w.points.push_back({std::ldexp(input[i].x, -exponent), std::ldexp(input[i].y, -exponent)});
   }
   for (std::uint32_t i = 0; i < n; ++i) w.unique_of[i] = w.unique_of[representative[i]];
   return w;

@@ -1,5 +1,6 @@
-// Input preparation (ALGORITHM.md §9.1, §9.5): validation, a unit frame (bounding-box centre at the
-// origin, diagonal 1) so thresholds and ties do not depend on scale, and merging of exact duplicates.
+// Input preparation (ALGORITHM.md §9.1, §9.5): validation, a unit scale (coordinates multiplied by
+// the power of two that brings the bounding-box diagonal into [0.5, 1), an exact operation) so
+// thresholds do not depend on the units, and merging of exact duplicates.
 #pragma once
 
 #include <cstdint>
@@ -12,7 +13,7 @@ namespace fitconnect::detail {
 
 /// The distinct samples in the unit frame, with the maps to and from the caller's indices.
 struct WorkSet {
-  Point center;                          ///< original = center + scale * work
+  Point center;                          ///< original = center + scale * work (center is 0)
   double scale = 1.0;
   std::vector<Point> points;             ///< distinct samples (work frame), in input order
   std::vector<std::uint32_t> original;   ///< distinct sample -> its smallest input index
