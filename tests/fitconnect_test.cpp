@@ -272,3 +272,22 @@ TEST(FitConnect, ResultDoesNotDependOnTheThreadCount) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(FitConnect, ExtremeMagnitudesGiveTheSameCurve) {
+  // The work frame multiplies by a power of two, so the result is the same at any scale, up to
+  // the ends of the double range (the half-diagonal is used so that it cannot overflow).
+  const Result unit = reconstruct(circle(100, 1.0));
+  for (double s : {1e307, 1e150, 1e-150, 1e-307}) {
+    std::vector<Point> pts = circle(100, 1.0);
+    for (Point& p : pts) p = {p.x * s, p.y * s};
+    const Result r = reconstruct(pts);
+    ASSERT_EQ(r.curves.size(), 1u) << s;
+    EXPECT_TRUE(r.curves[0].closed) << s;
+    EXPECT_EQ(r.curves[0].indices, unit.curves[0].indices) << s;
+    EXPECT_NEAR(r.samples[0].fit_radius / s, 1.0, 1e-9) << s;
+  }
+}
+
+}  // namespace

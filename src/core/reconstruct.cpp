@@ -78,10 +78,10 @@ void fill_sample_fit(Sample& s, const PointFit& f, std::uint32_t u, const WorkSe
   s.has_fit = true;
   s.fit_is_line = c.is_line;
   s.fit_center = work.to_original(c.is_line ? c.project(p) : c.center);
-  s.fit_radius = c.is_line ? 0.0 : c.radius * work.scale;
+  s.fit_radius = c.is_line ? 0.0 : work.to_original(c.radius);
   s.normal = c.normal_at(p);
-  s.noise = res.max_abs * work.scale;
-  s.rms_residual = res.rms * work.scale;
+  s.noise = work.to_original(res.max_abs);
+  s.rms_residual = work.to_original(res.rms);
 }
 
 }  // namespace

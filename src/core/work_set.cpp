@@ -34,11 +34,14 @@ WorkSet make_work_set(std::span<const Point> input) {
   // Scale by a power of two near the bounding-box diagonal, without translating: multiplying by
   // 2^-e is exact, so no sample moves and small features far from the centre keep every bit
   // (subtracting a far-away centre would round them away, ALGORITHM.md §9.5).
-  const double diag = 2.0 * std::hypot(0.5 * x1 - 0.5 * x0, 0.5 * y1 - 0.5 * y0);
+  // The half-diagonal cannot overflow where the diagonal itself could (coordinates near ±1e308).
+  const double half_diag = std::hypot(0.5 * x1 - 0.5 * x0, 0.5 * y1 - 0.5 * y0);
   int exponent = 0;
-  if (diag > 0 && std::isfinite(diag)) std::frexp(diag, &exponent);
-  w.center = {0.0, 0.0};
-  w.scale = std::ldexp(1.0, exponent);
+  if (half_diag > 0 && std::isfinite(half_diag)) {
+    std::frexp(half_diag, &exponent);
+    exponent += 1;  // diagonal / 2^exponent in [0.5, 1)
+  }
+  w.exponent = exponent;
   // Exact duplicates: sort indices by coordinates; each run maps to its smallest index.
   std::vector<std::uint32_t> order(n);
   std::iota(order.begin(), order.end(), 0u);

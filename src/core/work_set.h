@@ -3,6 +3,7 @@
 // thresholds do not depend on the units, and merging of exact duplicates.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -13,13 +14,16 @@ namespace fitconnect::detail {
 
 /// The distinct samples in the unit frame, with the maps to and from the caller's indices.
 struct WorkSet {
-  Point center;                          ///< original = center + scale * work (center is 0)
-  double scale = 1.0;
+  int exponent = 0;                      ///< original = 2^exponent * work (exact)
   std::vector<Point> points;             ///< distinct samples (work frame), in input order
   std::vector<std::uint32_t> original;   ///< distinct sample -> its smallest input index
   std::vector<std::uint32_t> unique_of;  ///< input index -> distinct sample
 
-  [[nodiscard]] Point to_original(Point p) const { return {center.x + scale * p.x, center.y + scale * p.y}; }
+  [[nodiscard]] Point to_original(Point p) const {
+    return {std::ldexp(p.x, exponent), std::ldexp(p.y, exponent)};
+  }
+  /// A length in the work frame, in the caller's units.
+  [[nodiscard]] double to_original(double length) const { return std::ldexp(length, exponent); }
 };
 
 /// Throws InvalidInput for a non-finite coordinate or more than max_points points.
