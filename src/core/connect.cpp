@@ -36,8 +36,7 @@ void lost_link(ConnectState& st, std::uint32_t x) {
   }
 }
 
-}  // namespace
-
+/// F1: the farthest neighbour on side i that has p in its own fit and its slot facing p free.
 std::uint32_t farthest_consistent_neighbour(const ConnectState& st, std::uint32_t p, int i) {
   const auto& list = st.fit[p].side[i];
   for (std::size_t j = list.size(); j-- > 0;) {
@@ -55,8 +54,6 @@ std::uint32_t farthest_consistent_neighbour(const ConnectState& st, std::uint32_
   }
   return kNone;
 }
-
-namespace {
 
 /// Purge(x, s) (F6): cut every fixed curve point in L_s(x) that is not on x's own chain.
 void purge(ConnectState& st, std::uint32_t x, int s) {

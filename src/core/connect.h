@@ -110,10 +110,6 @@ inline bool is_on_curve(State s) {
   return s == State::curve || s == State::terminus || s == State::corner;
 }
 
-/// F1: the farthest neighbour on side i of p that has p in its own fit and its slot facing p
-/// free (a CURVE point only if already linked to p), or kNone.
-std::uint32_t farthest_consistent_neighbour(const ConnectState& st, std::uint32_t p, int i);
-
 /// Condition 4 in REF's form (§4.5, rules 1-3) for a point with at least one link.
 bool is_consistent(const ConnectState& st, std::uint32_t n);
 

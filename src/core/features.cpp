@@ -56,8 +56,11 @@ bool terminus_by_inconsistency(ConnectState& st, std::uint32_t p, std::uint32_t 
   return true;
 }
 
+namespace {
+
+/// D1 for a CONFORMING p with one link: link the single NONCONFORMING point on its free side as a
+/// TERMINUS (p becomes CURVE), or else make p the TERMINUS.
 void attach_open_end(ConnectState& st, std::uint32_t p) {
-  // D1: attach the single non-conforming point on the free side, if unique; else p is the end.
   const PointFit& f = st.fit[p];
   const std::uint32_t partner = st.links[p][0] != kNone ? st.links[p][0] : st.links[p][1];
   int s = f.side_of(partner);
@@ -78,8 +81,6 @@ void attach_open_end(ConnectState& st, std::uint32_t p) {
   }
 }
 
-namespace {
-
 /// D2's partner for a one-sided NONCONFORMING p: the nearest unremoved point y on the non-empty
 /// side, if y is an open end (CONFORMING, one link). Returns kNone otherwise.
 std::uint32_t one_sided_partner(const ConnectState& st, std::uint32_t p, int ne) {
@@ -87,14 +88,6 @@ std::uint32_t one_sided_partner(const ConnectState& st, std::uint32_t p, int ne)
     if (st.state[q] != State::removed)
       return st.state[q] == State::conforming && st.degree(q) == 1 ? q : kNone;
   return kNone;
-}
-
-void join_one_sided(ConnectState& st, std::uint32_t p, int ne, std::uint32_t y) {
-  st.link(p, ne, y, st.free_slot(y));
-  st.set_state(y, State::curve);
-  st.set_state(p, State::terminus);
-  st.affected.insert(p);
-  st.affected.insert(y);
 }
 
 }  // namespace
@@ -109,7 +102,13 @@ void settle_exhausted(ConnectState& st, std::uint32_t p) {
     // D2: all neighbours on one side; join the nearest unsettled open end there.
     const int ne = f.side[0].empty() ? 1 : 0;
     const std::uint32_t y = one_sided_partner(st, p, ne);
-    if (y != kNone && st.degree(p) == 0) join_one_sided(st, p, ne, y);
+    if (y != kNone && st.degree(p) == 0) {
+      st.link(p, ne, y, st.free_slot(y));
+      st.set_state(y, State::curve);
+      st.set_state(p, State::terminus);
+      st.affected.insert(p);
+      st.affected.insert(y);
+    }
     // Otherwise p stays pending (REF); the loop stops once a whole pass changes nothing.
     return;
   }

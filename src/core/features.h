@@ -18,10 +18,6 @@ std::uint32_t terminus_candidate(const ConnectState& st, std::uint32_t p);
 bool terminus_by_inconsistency(ConnectState& st, std::uint32_t p, std::uint32_t partner,
                                const PointFit& previous);
 
-/// Rule D1 for a CONFORMING p with one link: link the single NONCONFORMING point on its free side
-/// as a TERMINUS (p becomes CURVE), or make p the TERMINUS.
-void attach_open_end(ConnectState& st, std::uint32_t p);
-
 /// Rules D1-D3 for a p whose K(p) already holds every other sample.
 void settle_exhausted(ConnectState& st, std::uint32_t p);
 
