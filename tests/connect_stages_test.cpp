@@ -2,6 +2,7 @@
 // (schedule), link primitives and Condition 4 (connect), segment crossing (features).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -10,6 +11,7 @@
 #include "core/connect.h"
 #include "core/features.h"
 #include "core/fit_state.h"
+#include "core/geometry.h"
 #include "core/schedule.h"
 #include "fitconnect/errors.h"
 #include "shapes.h"
@@ -41,6 +43,59 @@ TEST(FitState, SideListsRunOutwardFromPAlongTheArc) {
   EXPECT_EQ(f.side_of(0), -1);
   EXPECT_EQ(f.rank_in(0, 5), 2);
   EXPECT_EQ(f.size(), 6u);
+}
+
+// Oracle for the side lists: a stable sort of K(p) by CircleFit::coordinate() (atan2), p first
+// among ties, read outward. Noisy arcs, scattered clusters and exact ties (repeated positions).
+TEST(FitState, SideOrderMatchesAStableSortByAngleAndLazyOrderingAgrees) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 400; ++trial) {
+    const std::size_t n = 3 + trial % 60;
+    const double noise = (trial % 4) * 0.15;
+    std::vector<Point> pts;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double t = 2.0 * u(rng);
+      pts.push_back({std::cos(t) + noise * u(rng), std::sin(t) + noise * u(rng)});
+      if (i > 0 && trial % 5 == 0 && i % 4 == 0) pts.back() = pts[i - 1];  // exact ties
+    }
+    std::vector<std::uint32_t> knn = all_but(0, n);
+    std::stable_sort(knn.begin(), knn.end(), [&](std::uint32_t a, std::uint32_t b) {
+      return squared_distance(pts[a], pts[0]) < squared_distance(pts[b], pts[0]);
+    });
+    const PointFit eager = make_fit(pts, 0, knn);
+    if (!eager.circle.valid) continue;
+    std::vector<std::pair<double, std::uint32_t>> oracle{{0.0, 0}};
+    for (std::uint32_t j = 0; j < knn.size(); ++j)
+      oracle.emplace_back(eager.circle.coordinate(pts[0], pts[knn[j]]), j + 1);
+    std::stable_sort(oracle.begin(), oracle.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::size_t self = 0;
+    while (oracle[self].second != 0) ++self;
+    std::vector<std::uint32_t> l0, l1;
+    for (std::size_t j = self; j-- > 0;) l0.push_back(knn[oracle[j].second - 1]);
+    for (std::size_t j = self + 1; j < oracle.size(); ++j) l1.push_back(knn[oracle[j].second - 1]);
+    ASSERT_EQ(eager.side[0], l0) << "trial " << trial;
+    ASSERT_EQ(eager.side[1], l1) << "trial " << trial;
+
+    PointFit lazy = make_fit(pts, 0, knn, SideOrder::if_conforming);
+    ASSERT_EQ(lazy.conforming, eager.conforming) << "trial " << trial;
+    ASSERT_EQ(lazy.ordered, eager.conforming);
+    for (int s = 0; s < 2; ++s) {
+      // first_outward on the unordered lists picks what a scan of the ordered ones finds.
+      for (std::uint32_t mod : {2u, 3u, 5u}) {
+        auto pred = [&](std::uint32_t q) { return q % mod == 1; };
+        const auto& ordered = eager.side[static_cast<std::size_t>(s)];
+        const auto it = std::find_if(ordered.begin(), ordered.end(), pred);
+        const std::uint32_t expected = it == ordered.end() ? kNone : *it;
+        EXPECT_EQ(first_outward(lazy, pts, 0, s, pred), expected) << "trial " << trial;
+      }
+    }
+    order_sides(lazy, pts, 0);
+    EXPECT_TRUE(lazy.ordered);
+    EXPECT_EQ(lazy.side[0], eager.side[0]) << "trial " << trial;
+    EXPECT_EQ(lazy.side[1], eager.side[1]) << "trial " << trial;
+  }
 }
 
 // Condition 3 on an exact circle equals the angular form 2a + b < 2pi and a + 2b < 2pi

@@ -156,33 +156,20 @@ void update_links(ConnectState& st, std::uint32_t p) {
 void remove_if_inside_edge(ConnectState& st, std::uint32_t p) {
   for (std::uint32_t t : st.links[p])
     if (t != kNone && st.state[t] == State::curve) return;
-  const auto& l0 = st.fit[p].side[0];
-  const auto& l1 = st.fit[p].side[1];
   auto fixed = [&](std::uint32_t x) {
     return st.state[x] == State::curve || st.state[x] == State::corner;
   };
-  // "Every point before a (in L0) and before b (in L1) is REMOVED or UNVISITED" is a prefix
-  // property: find where each list stops being clear once and mark L1 up to there (O(k)).
-  auto clear_prefix = [&](const std::vector<std::uint32_t>& list) {
-    std::size_t j = 0;
-    while (j < list.size() && (st.state[list[j]] == State::removed || st.state[list[j]] == State::unvisited))
-      ++j;
-    return j;  // list[0..j) are clear
+  // "Every point before a (in L0) and before b (in L1) is REMOVED or UNVISITED": a and b can only
+  // be the first point of each list, outward, that is neither.
+  auto unclear = [&](std::uint32_t x) {
+    return st.state[x] != State::removed && st.state[x] != State::unvisited;
   };
-  const std::size_t clear0 = clear_prefix(l0), clear1 = clear_prefix(l1);
-  const std::uint32_t in_l1 = st.side_marks.fresh();
-  for (std::size_t j = 0; j < l1.size() && j <= clear1; ++j) st.side_marks.stamp[l1[j]] = in_l1;
-  for (std::size_t ai = 0; ai < l0.size() && ai <= clear0; ++ai) {
-    const std::uint32_t a = l0[ai];
-    if (!fixed(a)) continue;
-    for (std::uint32_t b : st.links[a]) {
-      if (b == kNone || !fixed(b) || !st.side_marks.has(b, in_l1)) continue;
-      // b is in L1 at a rank <= clear1, so everything before it is clear, as before a.
-      unlink_all(st, p);
-      st.set_state(p, State::removed);
-      return;
-    }
-  }
+  const std::uint32_t a = first_outward(st.fit[p], st.points, p, 0, unclear);
+  if (a == kNone || !fixed(a)) return;
+  const std::uint32_t b = first_outward(st.fit[p], st.points, p, 1, unclear);
+  if (b == kNone || !fixed(b) || (st.links[a][0] != b && st.links[a][1] != b)) return;
+  unlink_all(st, p);
+  st.set_state(p, State::removed);
 }
 
 /// A pending point without links that the curve already passes: some CURVE point on each side of
@@ -275,6 +262,9 @@ void ConnectState::set_state(std::uint32_t p, State s) {
   if (state[p] == s) return;
   const bool was = is_pending(state[p]);
   state[p] = s;
+  // Linked points' lists are walked in order by their partners' rules (F5, F6, blending); a
+  // NONCONFORMING fit is left unordered until then (make_fit, SideOrder::if_conforming).
+  if (s == State::curve || s == State::terminus || s == State::corner) order_sides(fit[p], points, p);
   changed = true;
   if (was && !is_pending(s)) pending->erase(p);
   if (!was && is_pending(s)) pending->insert(p);
@@ -384,7 +374,7 @@ void visit(ConnectState& st, std::uint32_t p) {
   PointFit previous;
   if (grew) {
     for (std::size_t j = before; j < knn.size(); ++j) st.referrers[knn[j]].push_back(p);
-    previous = std::exchange(st.fit[p], make_fit(st.points, p, knn.list()));
+    previous = std::exchange(st.fit[p], make_fit(st.points, p, knn.list(), SideOrder::if_conforming));
     ++st.counters.fits;
     st.changed = true;
     st.set_state(p, st.fit[p].conforming ? State::conforming : State::nonconforming);

@@ -84,10 +84,9 @@ void attach_open_end(ConnectState& st, std::uint32_t p) {
 /// D2's partner for a one-sided NONCONFORMING p: the nearest unremoved point y on the non-empty
 /// side, if y is an open end (CONFORMING, one link). Returns kNone otherwise.
 std::uint32_t one_sided_partner(const ConnectState& st, std::uint32_t p, int ne) {
-  for (std::uint32_t q : st.fit[p].side[ne])
-    if (st.state[q] != State::removed)
-      return st.state[q] == State::conforming && st.degree(q) == 1 ? q : kNone;
-  return kNone;
+  const std::uint32_t q = first_outward(st.fit[p], st.points, p, ne,
+                                        [&](std::uint32_t x) { return st.state[x] != State::removed; });
+  return q != kNone && st.state[q] == State::conforming && st.degree(q) == 1 ? q : kNone;
 }
 
 }  // namespace
@@ -151,8 +150,6 @@ bool try_sharp_corner(ConnectState& st, std::uint32_t p) {
   d.insert(d.end(), f.side[0].begin(), f.side[0].end());
   d.insert(d.end(), f.side[1].begin(), f.side[1].end());
   if (d.empty()) return false;
-  double rho = 0.0;
-  for (std::uint32_t q : d) rho = std::max(rho, distance(pts[p], pts[q]));
 
   // 1. Trace the curve runs through the neighbourhood, starting from CURVE points by index.
   struct Run {
@@ -198,6 +195,8 @@ bool try_sharp_corner(ConnectState& st, std::uint32_t p) {
   if (open_runs.size() != 2) return false;  // more would be a T-junction (unsupported)
 
   // 3. Angle test: where each run leaves the neighbourhood disc, seen from p, <= 60 degrees.
+  double rho = 0.0;  // the disc's radius (computed only now: most visits never get here)
+  for (std::uint32_t q : d) rho = std::max(rho, distance(pts[p], pts[q]));
   Point x_r[2];
   for (int r = 0; r < 2; ++r) {
     const Point u = pts[open_runs[r].points.back()], v = pts[open_runs[r].exit];

@@ -1,10 +1,12 @@
 #include "core/fit_state.h"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <utility>
 
 #include "core/geometry.h"
+#include "fitconnect/errors.h"
 
 namespace fitconnect::detail {
 
@@ -20,51 +22,154 @@ int PointFit::rank_in(int s, std::uint32_t q) const {
   return it == list.end() ? -1 : static_cast<int>(it - list.begin());
 }
 
-PointFit make_fit(std::span<const Point> points, std::uint32_t p,
-                  std::span<const std::uint32_t> neighbours) {
-  PointFit fit;
-  // Scratch buffers reused across calls (one set per thread): make_fit runs once per visit.
-  thread_local std::vector<std::uint32_t> members;
-  thread_local std::vector<std::pair<double, std::uint32_t>> order;
-  members.clear();
-  members.push_back(p);
-  members.insert(members.end(), neighbours.begin(), neighbours.end());
-  fit.circle = fit_circle(points, members);
-  if (!fit.circle.valid) return fit;
+namespace {
 
-  // Signed position of every fitted point along the fit, relative to p (θ(p) = 0), sorted stably
-  // (ties keep the kNN order, p first): the pair's second member is the kNN rank.
-  order.clear();
-  for (std::uint32_t j = 0; j < members.size(); ++j)
-    order.emplace_back(j == 0 ? 0.0 : fit.circle.coordinate(points[p], points[members[j]]), j);
-  std::sort(order.begin(), order.end());
-  std::size_t self = 0;
-  while (order[self].second != 0) ++self;
-  fit.side[0].reserve(self);
-  fit.side[1].reserve(order.size() - self - 1);
-  for (std::size_t j = self; j-- > 0;) fit.side[0].push_back(members[order[j].second]);
-  for (std::size_t j = self + 1; j < order.size(); ++j) fit.side[1].push_back(members[order[j].second]);
-  fit.conforming = is_conforming(fit, points, p);
-  return fit;
+/// A key that sorts the fitted points exactly as CircleFit::coordinate() would, without atan2 (the
+/// visit loop's hottest call): on a circle, the "diamond angle" of q around the centre measured
+/// from the ray centre->p, a strictly increasing function of the angle in (-pi, pi] that is
+/// negative exactly where the angle is (the antipode gets +2, as the angle gets +pi).
+double order_key(const CircleFit& c, Point p, Point q) {
+  if (c.is_line) return c.coordinate(p, q);
+  const Point a = p - c.center, b = q - c.center;
+  const double cr = cross(a, b), dt = dot(a, b), d = std::abs(cr) + std::abs(dt);
+  if (d == 0.0) return 0.0;  // q at the centre: no angle (Condition 3 rejects such a fit)
+  const double u = 1.0 - dt / d;
+  return cr >= 0.0 ? u : -u;
 }
 
-bool is_conforming(const PointFit& fit, std::span<const Point> points, std::uint32_t p) {
-  if (!fit.circle.valid || fit.side[0].empty() || fit.side[1].empty()) return false;
+using Keyed = std::pair<double, std::uint32_t>;  // (order key, kNN rank)
+
+/// Sorts by `less` (a strict total order), in O(n + moves): insertion sort while the input is
+/// nearly sorted, std::sort once the moves show it is not.
+template <class Less>
+void sort_nearly_sorted(std::vector<Keyed>& v, Less less) {
+  std::size_t budget = 4 * v.size() + 32;
+  for (std::size_t i = 1; i < v.size(); ++i) {
+    const Keyed x = v[i];
+    std::size_t j = i;
+    for (; j > 0 && less(x, v[j - 1]); --j) {
+      v[j] = v[j - 1];
+      if (--budget == 0) {
+        v[j - 1] = x;  // keep v a permutation, then sort it outright
+        std::sort(v.begin(), v.end(), less);
+        return;
+      }
+    }
+    v[j] = x;
+  }
+}
+
+/// |a - b| < limit, by squares where they cannot under- or overflow.
+bool closer_than(Point a, Point b, double limit) {
+  const double l2 = limit * limit;
+  if (l2 > 1e-290 && l2 < 1e290) return squared_distance(a, b) < l2;
+  return distance(a, b) < limit;
+}
+
+}  // namespace
+
+namespace {
+
+// The two outward orders (§4.2), ties broken by kNN rank: L1 ascending, L0 descending.
+struct OutwardL0 {
+  bool operator()(const Keyed& a, const Keyed& b) const {
+    return a.first > b.first || (a.first == b.first && a.second > b.second);
+  }
+};
+struct OutwardL1 {
+  bool operator()(const Keyed& a, const Keyed& b) const { return a < b; }
+};
+
+/// Condition 3 on given far ends t0 (of L0) and t1 (of L1); both lists non-empty.
+bool conforming_with_ends(const PointFit& fit, std::span<const Point> points, std::uint32_t p,
+                          std::uint32_t t0, std::uint32_t t1) {
   const CircleFit& c = fit.circle;
-  const std::uint32_t t0 = fit.side[0].back(), t1 = fit.side[1].back();
   if (c.is_line) {
     // L0 holds u < 0 by construction; L1's far end must be strictly beyond p.
     return c.coordinate(points[p], points[t1]) > 0.0;
   }
   // A fitted point at the centre has no angle: the fit cannot order it (§9.6).
   const double tiny = 1e-12 * c.radius;
-  if (distance(points[p], c.center) < tiny) return false;
+  if (closer_than(points[p], c.center, tiny)) return false;
   for (int s = 0; s < 2; ++s)
     for (std::uint32_t q : fit.side[static_cast<std::size_t>(s)])
-      if (distance(points[q], c.center) < tiny) return false;
+      if (closer_than(points[q], c.center, tiny)) return false;
   const Point ph = c.project(points[p]), h0 = c.project(points[t0]), h1 = c.project(points[t1]);
   const double d = squared_distance(h0, h1);
   return d > squared_distance(ph, h0) && d > squared_distance(ph, h1);
+}
+
+/// Rewrites `list` (currently in kNN order) in the outward order given by `keyed`'s sort.
+template <class Less>
+void sort_list(std::vector<std::uint32_t>& list, std::vector<Keyed>& keyed, Less less) {
+  sort_nearly_sorted(keyed, less);
+  thread_local std::vector<std::uint32_t> copy;
+  copy.assign(list.begin(), list.end());
+  for (std::size_t j = 0; j < keyed.size(); ++j) list[j] = copy[keyed[j].second];
+}
+
+}  // namespace
+
+PointFit make_fit(std::span<const Point> points, std::uint32_t p,
+                  std::span<const std::uint32_t> neighbours, SideOrder order) {
+  PointFit fit;
+  // Scratch buffers reused across calls (one set per thread): make_fit runs once per visit.
+  thread_local std::vector<std::uint32_t> members;
+  thread_local std::vector<Keyed> below, above;
+  members.clear();
+  members.push_back(p);
+  members.insert(members.end(), neighbours.begin(), neighbours.end());
+  fit.circle = fit_circle(points, members);
+  if (!fit.circle.valid) return fit;
+
+  // Split by the sign of the signed position along the fit, relative to p (θ(p) = 0); each list
+  // keeps the kNN order for now, and each key remembers its rank within its list.
+  below.clear();
+  above.clear();
+  for (std::uint32_t j = 1; j < members.size(); ++j) {
+    const double key = order_key(fit.circle, points[p], points[members[j]]);
+    auto& side = key < 0.0 ? below : above;
+    auto& list = fit.side[key < 0.0 ? 0 : 1];
+    side.emplace_back(key, static_cast<std::uint32_t>(list.size()));
+    list.push_back(members[j]);
+  }
+  if (!fit.side[0].empty() && !fit.side[1].empty()) {
+    // The far ends (the last element of each outward order) are all Condition 3 needs.
+    const Keyed e0 = *std::max_element(below.begin(), below.end(), OutwardL0{});
+    const Keyed e1 = *std::max_element(above.begin(), above.end(), OutwardL1{});
+    fit.conforming =
+        conforming_with_ends(fit, points, p, fit.side[0][e0.second], fit.side[1][e1.second]);
+  }
+  if (order == SideOrder::always || fit.conforming) {
+    sort_list(fit.side[0], below, OutwardL0{});
+    sort_list(fit.side[1], above, OutwardL1{});
+  } else {
+    fit.ordered = false;
+  }
+  return fit;
+}
+
+void order_sides(PointFit& fit, std::span<const Point> points, std::uint32_t p) {
+  if (fit.ordered) return;
+  // The lists are in kNN order, so list position breaks ties exactly as the kNN rank does.
+  thread_local std::vector<Keyed> keyed;
+  for (int s = 0; s < 2; ++s) {
+    auto& list = fit.side[static_cast<std::size_t>(s)];
+    keyed.clear();
+    for (std::uint32_t j = 0; j < list.size(); ++j)
+      keyed.emplace_back(order_key(fit.circle, points[p], points[list[j]]), j);
+    if (s == 0) sort_list(list, keyed, OutwardL0{});
+    else sort_list(list, keyed, OutwardL1{});
+  }
+  fit.ordered = true;
+}
+
+double outward_key(const CircleFit& circle, Point p, Point q) { return order_key(circle, p, q); }
+
+bool is_conforming(const PointFit& fit, std::span<const Point> points, std::uint32_t p) {
+  if (!fit.circle.valid || fit.side[0].empty() || fit.side[1].empty()) return false;
+  if (!fit.ordered) throw InternalError("fitconnect internal error: Condition 3 on unordered sides");
+  return conforming_with_ends(fit, points, p, fit.side[0].back(), fit.side[1].back());
 }
 
 }  // namespace fitconnect::detail

@@ -18,6 +18,9 @@ struct PointFit {
   /// the fitted neighbours (p excluded), each list ordered outward from p along the arc (§4.2).
   std::array<std::vector<std::uint32_t>, 2> side;
   bool conforming = false;  ///< Condition 3 holds (§4.3)
+  /// The side lists are in outward order. A non-conforming fit made with SideOrder::if_conforming
+  /// has them in kNN order (same members) until order_sides(): most such fits are rejected at once.
+  bool ordered = true;
 
   /// 0 or 1 when q is in L0 or L1, -1 when q is not in this fit.
   [[nodiscard]] int side_of(std::uint32_t q) const;
@@ -29,6 +32,9 @@ struct PointFit {
   [[nodiscard]] bool exists() const { return circle.valid; }
 };
 
+/// When make_fit() puts the side lists in outward order: always, or only for a conforming fit.
+enum class SideOrder { always, if_conforming };
+
 /// \brief Fits {p} ∪ neighbours (Hyper fit), splits the neighbours into side lists by their signed
 /// angle around the centre from the ray centre->p (stable on ties, kNN order, p first) and
 /// evaluates Condition 3 on the projected points.
@@ -36,7 +42,41 @@ struct PointFit {
 /// \param p          the sample the fit belongs to
 /// \param neighbours K(p), sorted by distance (p not included)
 PointFit make_fit(std::span<const Point> points, std::uint32_t p,
-                  std::span<const std::uint32_t> neighbours);
+                  std::span<const std::uint32_t> neighbours, SideOrder order = SideOrder::always);
+
+/// The sort key of q on p's fit: increasing with the signed position along the fit (§4.2).
+double outward_key(const CircleFit& circle, Point p, Point q);
+
+/// \brief The first point of side list s, in outward order, that satisfies `pred`, or -1 (as
+/// std::uint32_t) if none does. O(k) on an unordered fit, without sorting it.
+template <class Pred>
+std::uint32_t first_outward(const PointFit& fit, std::span<const Point> points, std::uint32_t p,
+                            int s, Pred pred) {
+  const auto& list = fit.side[static_cast<std::size_t>(s)];
+  constexpr auto none = static_cast<std::uint32_t>(-1);
+  if (fit.ordered) {
+    for (std::uint32_t q : list)
+      if (pred(q)) return q;
+    return none;
+  }
+  // Outward on L0 is decreasing key, later kNN rank first on ties; on L1 increasing key, earlier
+  // rank first (see make_fit).
+  std::uint32_t best = none;
+  double best_key = 0.0;
+  for (std::uint32_t q : list) {
+    if (!pred(q)) continue;
+    const double key = outward_key(fit.circle, points[p], points[q]);
+    if (best == none || (s == 0 ? key >= best_key : key < best_key)) {
+      best = q;
+      best_key = key;
+    }
+  }
+  return best;
+}
+
+/// Puts the side lists of a fit made by make_fit(..., SideOrder::if_conforming) in outward order,
+/// exactly as make_fit(..., SideOrder::always) would have.
+void order_sides(PointFit& fit, std::span<const Point> points, std::uint32_t p);
 
 /// \brief Condition 3 (§4.3): both side lists non-empty and, with t0/t1 the farthest neighbour on
 /// each side, the projected chord t̂0 t̂1 strictly longer than p̂ t̂0 and p̂ t̂1. For a line fit: one
