@@ -2,6 +2,7 @@
 target_sources(fitconnect PRIVATE
   types.cpp
   work_set.cpp
+  spatial_order.cpp
   neighbors.cpp
   circle_fit.cpp
   fit_state.cpp

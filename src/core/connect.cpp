@@ -229,23 +229,24 @@ bool locally_exhausted(const ConnectState& st, std::uint32_t p) {
 /// I: propagate Q — unlink every linked referrer of an affected point that became inconsistent.
 void propagate(ConnectState& st) {
   while (!st.affected.empty()) {
-    auto it = st.affected.begin();
-    while (it != st.affected.end()) {
-      const std::uint32_t q = *it;
-      const auto succ = std::next(it);
-      const std::uint32_t successor = succ == st.affected.end() ? kNone : *succ;
-      st.affected.erase(it);
+    // One sweep in ascending order; the successor is fixed before q is processed (§5.4 I).
+    std::uint32_t q = st.affected.first();
+    while (q != kNone) {
+      const std::uint32_t successor = st.affected.after(q);
+      st.affected.erase(q);
       for (std::uint32_t n : st.referrers[q])
         if (st.degree(n) > 0 && !is_consistent(st, n)) unlink_all(st, n);
       if (successor == kNone) break;
-      it = st.affected.lower_bound(successor);
+      q = st.affected.from(successor);
     }
   }
 }
 
 }  // namespace
 
-ConnectState::ConnectState(const NeighborIndex& idx, std::unique_ptr<VisitSchedule> schedule)
+ConnectState::ConnectState(const NeighborIndex& idx, std::unique_ptr<VisitSchedule> schedule,
+                           std::span<const std::uint32_t> order_rank,
+                           std::span<const std::uint32_t> order_unrank)
     : index(idx),
       points(idx.points()),
       knn(idx.size()),
@@ -253,7 +254,9 @@ ConnectState::ConnectState(const NeighborIndex& idx, std::unique_ptr<VisitSchedu
       state(idx.size(), State::unvisited),
       links(idx.size(), {kNone, kNone}),
       referrers(idx.size()),
-      pending(std::move(schedule)) {
+      pending(std::move(schedule)),
+      rank(order_rank) {
+  affected.set_order(order_rank, order_unrank);
   side_marks.stamp.assign(idx.size(), 0);
   chain_marks.stamp.assign(idx.size(), 0);
 }

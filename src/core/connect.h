@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <functional>
 #include <memory>
-#include <set>
 #include <vector>
 
 #include "core/curves.h"
@@ -56,9 +55,55 @@ struct SampleMarks {
   [[nodiscard]] bool has(std::uint32_t x, std::uint32_t tag) const { return stamp[x] == tag; }
 };
 
+/// Q, the points affected by one visit (§5.4 I): a small sorted vector, as Q rarely holds more
+/// than a handful of points (a node-based set would allocate on every insert).
+/// "Ascending order" is by rank[p] when a permutation is set (spatial_order.h).
+class AffectedSet {
+ public:
+  void set_order(std::span<const std::uint32_t> rank, std::span<const std::uint32_t> unrank) {
+    rank_ = rank;
+    unrank_ = unrank;
+  }
+  void insert(std::uint32_t p) {
+    const std::uint32_t x = key(p);
+    const auto it = std::lower_bound(items_.begin(), items_.end(), x);
+    if (it == items_.end() || *it != x) items_.insert(it, x);
+  }
+  void erase(std::uint32_t p) {
+    const std::uint32_t x = key(p);
+    const auto it = std::lower_bound(items_.begin(), items_.end(), x);
+    if (it != items_.end() && *it == x) items_.erase(it);
+  }
+  [[nodiscard]] bool empty() const { return items_.empty(); }
+  [[nodiscard]] std::size_t count(std::uint32_t p) const {
+    return std::binary_search(items_.begin(), items_.end(), key(p)) ? 1 : 0;
+  }
+  /// The first element in ascending order, or kNone.
+  [[nodiscard]] std::uint32_t first() const { return items_.empty() ? kNone : sample(items_[0]); }
+  /// The first element after p in ascending order (p need not be in the set), or kNone.
+  [[nodiscard]] std::uint32_t after(std::uint32_t p) const {
+    const auto it = std::upper_bound(items_.begin(), items_.end(), key(p));
+    return it == items_.end() ? kNone : sample(*it);
+  }
+  /// p if it is in the set, else the first element after p, or kNone.
+  [[nodiscard]] std::uint32_t from(std::uint32_t p) const {
+    const auto it = std::lower_bound(items_.begin(), items_.end(), key(p));
+    return it == items_.end() ? kNone : sample(*it);
+  }
+
+ private:
+  [[nodiscard]] std::uint32_t key(std::uint32_t p) const { return rank_.empty() ? p : rank_[p]; }
+  [[nodiscard]] std::uint32_t sample(std::uint32_t k) const { return unrank_.empty() ? k : unrank_[k]; }
+  std::vector<std::uint32_t> items_;  // keys, sorted
+  std::span<const std::uint32_t> rank_, unrank_;
+};
+
 /// Everything the visit loop knows about the samples.
 struct ConnectState {
-  ConnectState(const NeighborIndex& index, std::unique_ptr<VisitSchedule> schedule);
+  /// `rank`/`unrank`: the permutation that defines index order (spatial_order.h); empty for the
+  /// identity. Both must outlive the state, as must the schedule's.
+  ConnectState(const NeighborIndex& index, std::unique_ptr<VisitSchedule> schedule,
+               std::span<const std::uint32_t> rank = {}, std::span<const std::uint32_t> unrank = {});
 
   const NeighborIndex& index;
   std::span<const Point> points;
@@ -68,13 +113,17 @@ struct ConnectState {
   Links links;                                       ///< T0(p), T1(p)
   std::vector<std::vector<std::uint32_t>> referrers;  ///< R(q) = {p : q ∈ K(p)}, append-only
   std::unique_ptr<VisitSchedule> pending;            ///< U
-  std::set<std::uint32_t> affected;                  ///< Q of the current visit
+  AffectedSet affected;                              ///< Q of the current visit
   ConnectCounters counters;
   bool changed = false;  ///< some state or link changed during the current pass
   mutable SampleMarks side_marks;   ///< scratch for chain walks (membership in a side list)
   mutable SampleMarks chain_marks;  ///< scratch for chain walks (membership in the chain)
 
+  std::span<const std::uint32_t> rank;  ///< internal index -> the index whose order counts
+
   [[nodiscard]] std::size_t size() const { return state.size(); }
+  /// The position of p in index order (ties in the rules go by it).
+  [[nodiscard]] std::uint32_t order_of(std::uint32_t p) const { return rank.empty() ? p : rank[p]; }
   [[nodiscard]] int degree(std::uint32_t p) const { return detail::degree(links, p); }
   /// The slot of p holding q, or -1.
   [[nodiscard]] int slot_of(std::uint32_t p, std::uint32_t q) const {

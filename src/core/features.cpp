@@ -141,15 +141,21 @@ bool try_sharp_corner(ConnectState& st, std::uint32_t p) {
   const PointFit& f = st.fit[p];
   const auto pts = st.points;
   // Membership in D and in the traced runs by marks: O(1) per test (D can be large).
+  thread_local std::vector<std::uint32_t> starts;
+  starts.clear();
   const std::uint32_t in_d_tag = st.side_marks.fresh();
   for (const auto& list : f.side)
-    for (std::uint32_t q : list) st.side_marks.stamp[q] = in_d_tag;
+    for (std::uint32_t q : list) {
+      st.side_marks.stamp[q] = in_d_tag;
+      if (st.state[q] == State::curve) starts.push_back(q);
+    }
+  // Two open runs need two CURVE points in D: most non-conforming visits stop here.
+  if (starts.size() < 2) return false;
   auto in_d = [&](std::uint32_t x) { return x != kNone && st.side_marks.has(x, in_d_tag); };
   const std::uint32_t traced_tag = st.chain_marks.fresh();
   std::vector<std::uint32_t> d;
   d.insert(d.end(), f.side[0].begin(), f.side[0].end());
   d.insert(d.end(), f.side[1].begin(), f.side[1].end());
-  if (d.empty()) return false;
 
   // 1. Trace the curve runs through the neighbourhood, starting from CURVE points by index.
   struct Run {
@@ -157,10 +163,8 @@ bool try_sharp_corner(ConnectState& st, std::uint32_t p) {
     std::uint32_t exit = kNone;         // the partner outside D of the last point
   };
   std::vector<Run> open_runs;
-  std::vector<std::uint32_t> starts;
-  for (std::uint32_t q : d)
-    if (st.state[q] == State::curve) starts.push_back(q);
-  std::sort(starts.begin(), starts.end());
+  std::sort(starts.begin(), starts.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return st.order_of(a) < st.order_of(b); });
   for (std::uint32_t m : starts) {
     if (st.chain_marks.has(m, traced_tag)) continue;
     std::vector<std::uint32_t> seq[2];

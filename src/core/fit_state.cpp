@@ -113,25 +113,34 @@ void sort_list(std::vector<std::uint32_t>& list, std::vector<Keyed>& keyed, Less
 PointFit make_fit(std::span<const Point> points, std::uint32_t p,
                   std::span<const std::uint32_t> neighbours, SideOrder order) {
   PointFit fit;
-  // Scratch buffers reused across calls (one set per thread): make_fit runs once per visit.
-  thread_local std::vector<std::uint32_t> members;
+  // Scratch buffers reused across calls (one set per thread): make_fit runs once per visit. The
+  // fitted points are gathered once into `local` (p first), which the fit and the keys then scan.
+  thread_local std::vector<Point> local;
+  thread_local std::vector<double> keys;
   thread_local std::vector<Keyed> below, above;
-  members.clear();
-  members.push_back(p);
-  members.insert(members.end(), neighbours.begin(), neighbours.end());
-  fit.circle = fit_circle(points, members);
+  local.resize(neighbours.size() + 1);
+  local[0] = points[p];
+  for (std::size_t j = 0; j < neighbours.size(); ++j) local[j + 1] = points[neighbours[j]];
+  fit.circle = fit_circle(local);
   if (!fit.circle.valid) return fit;
 
   // Split by the sign of the signed position along the fit, relative to p (θ(p) = 0); each list
   // keeps the kNN order for now, and each key remembers its rank within its list.
+  keys.resize(neighbours.size());
+  std::size_t negative = 0;
+  for (std::size_t j = 0; j < neighbours.size(); ++j) {
+    keys[j] = order_key(fit.circle, local[0], local[j + 1]);
+    negative += keys[j] < 0.0 ? 1 : 0;
+  }
   below.clear();
   above.clear();
-  for (std::uint32_t j = 1; j < members.size(); ++j) {
-    const double key = order_key(fit.circle, points[p], points[members[j]]);
-    auto& side = key < 0.0 ? below : above;
-    auto& list = fit.side[key < 0.0 ? 0 : 1];
-    side.emplace_back(key, static_cast<std::uint32_t>(list.size()));
-    list.push_back(members[j]);
+  fit.side[0].reserve(negative);
+  fit.side[1].reserve(neighbours.size() - negative);
+  for (std::size_t j = 0; j < neighbours.size(); ++j) {
+    const int s = keys[j] < 0.0 ? 0 : 1;
+    auto& list = fit.side[static_cast<std::size_t>(s)];
+    (s == 0 ? below : above).emplace_back(keys[j], static_cast<std::uint32_t>(list.size()));
+    list.push_back(neighbours[j]);
   }
   if (!fit.side[0].empty() && !fit.side[1].empty()) {
     // The far ends (the last element of each outward order) are all Condition 3 needs.

@@ -32,8 +32,9 @@ struct NeighborIndex::Impl {
   }
 };
 
-NeighborIndex::NeighborIndex(std::span<const Point> points)
-    : points_(points), impl_(std::make_unique<Impl>(points)) {}
+NeighborIndex::NeighborIndex(std::span<const Point> points, std::span<const std::uint32_t> rank,
+                             std::span<const std::uint32_t> unrank)
+    : points_(points), rank_(rank), unrank_(unrank), impl_(std::make_unique<Impl>(points)) {}
 NeighborIndex::~NeighborIndex() = default;
 NeighborIndex::NeighborIndex(NeighborIndex&&) noexcept = default;
 NeighborIndex& NeighborIndex::operator=(NeighborIndex&&) noexcept = default;
@@ -54,7 +55,7 @@ std::vector<std::uint32_t> NeighborIndex::nearest(Point query, std::size_t k) co
   idx.resize(found);
   d2.resize(found);
   std::vector<std::pair<double, std::uint32_t>> cand(found);
-  for (std::size_t i = 0; i < found; ++i) cand[i] = {d2[i], idx[i]};
+  for (std::size_t i = 0; i < found; ++i) cand[i] = {d2[i], key(idx[i])};
   std::sort(cand.begin(), cand.end());
   if (found > k && cand[k].first == cand[k - 1].first) {
     // A tie straddles the boundary: gather every sample within the boundary distance.
@@ -69,12 +70,12 @@ std::vector<std::uint32_t> NeighborIndex::nearest(Point query, std::size_t k) co
     for (const auto& [i, d] : matches) {
       const double exact = (points_[i].x - query.x) * (points_[i].x - query.x) +
                            (points_[i].y - query.y) * (points_[i].y - query.y);
-      if (exact <= shell) cand.emplace_back(exact, i);
+      if (exact <= shell) cand.emplace_back(exact, key(i));
     }
     std::sort(cand.begin(), cand.end());
   }
   out.reserve(k);
-  for (std::size_t i = 0; i < k && i < cand.size(); ++i) out.push_back(cand[i].second);
+  for (std::size_t i = 0; i < k && i < cand.size(); ++i) out.push_back(sample(cand[i].second));
   return out;
 }
 
@@ -105,14 +106,14 @@ std::vector<std::uint32_t> NeighborIndex::nearest_by_radius(Point query, std::si
   for (std::size_t i = 0; i < matches.size(); ++i) {
     const Point& p = points_[matches[i].first];
     cand[i] = {(p.x - query.x) * (p.x - query.x) + (p.y - query.y) * (p.y - query.y),
-               matches[i].first};
+               key(matches[i].first)};
   }
   // Every sample strictly inside the radius was found, so the k smallest (with the tie shell) are
   // exact; sort only the prefix that is needed.
   const std::size_t take = std::min(k, cand.size());
   std::partial_sort(cand.begin(), cand.begin() + static_cast<std::ptrdiff_t>(take), cand.end());
   std::vector<std::uint32_t> out(take);
-  for (std::size_t i = 0; i < take; ++i) out[i] = cand[i].second;
+  for (std::size_t i = 0; i < take; ++i) out[i] = sample(cand[i].second);
   return out;
 }
 

@@ -12,10 +12,12 @@
 namespace fitconnect::detail {
 
 /// A static k-d tree over a point set. Results are ordered by (squared distance, index), so ties
-/// are broken deterministically by the smaller index (ALGORITHM.md §7.3).
+/// are broken deterministically by the smaller index (ALGORITHM.md §7.3). With a permutation
+/// `rank` (and its inverse `unrank`), ties go by the smaller rank instead (spatial_order.h).
 class NeighborIndex {
  public:
-  explicit NeighborIndex(std::span<const Point> points);
+  explicit NeighborIndex(std::span<const Point> points, std::span<const std::uint32_t> rank = {},
+                         std::span<const std::uint32_t> unrank = {});
   ~NeighborIndex();
   NeighborIndex(NeighborIndex&&) noexcept;
   NeighborIndex& operator=(NeighborIndex&&) noexcept;
@@ -30,8 +32,14 @@ class NeighborIndex {
 
  private:
   std::vector<std::uint32_t> nearest_by_radius(Point query, std::size_t k) const;
+  // The tie-breaking key of sample i, and back.
+  [[nodiscard]] std::uint32_t key(std::uint32_t i) const { return rank_.empty() ? i : rank_[i]; }
+  [[nodiscard]] std::uint32_t sample(std::uint32_t key) const {
+    return unrank_.empty() ? key : unrank_[key];
+  }
   struct Impl;
   std::span<const Point> points_;
+  std::span<const std::uint32_t> rank_, unrank_;
   std::unique_ptr<Impl> impl_;
 };
 

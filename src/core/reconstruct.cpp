@@ -14,6 +14,7 @@
 #include "core/hnn_crust.h"
 #include "core/neighbors.h"
 #include "core/parallel.h"
+#include "core/spatial_order.h"
 #include "core/work_set.h"
 #include "fitconnect/fitconnect.h"
 
@@ -29,7 +30,9 @@ struct Connection {
   std::vector<PointFit> fit;  // empty for HNN-Crust
 };
 
-Connection run_fitconnect(const NeighborIndex& index, const Options& options, Stats& stats) {
+/// FitConnect on the internally (spatially) numbered samples; the result in work-set numbering.
+Connection run_fitconnect(const NeighborIndex& index, const SpatialOrder& order,
+                          const Options& options, Stats& stats) {
   Connection out;
   const std::size_t n = index.size();
   if (n < 3) {
@@ -44,7 +47,8 @@ Connection run_fitconnect(const NeighborIndex& index, const Options& options, St
     out.fit.resize(n);
     return out;
   }
-  ConnectState st(index, make_schedule(options.schedule, n, options.max_passes));
+  auto schedule = make_schedule(options.schedule, n, options.max_passes, order.rank, order.unrank);
+  ConnectState st(index, std::move(schedule), order.rank, order.unrank);
   prefetch_neighbours(st, resolve_threads(options.threads));
   run_visit_loop(st, options.progress);
   check_invariants(st, "reconstruction");
@@ -53,9 +57,17 @@ Connection run_fitconnect(const NeighborIndex& index, const Options& options, St
   stats.fits = st.counters.fits;
   stats.operations = st.counters.operations;
   stats.pass_cap_hit = st.pending->cap_hit();
-  out.links = std::move(st.links);
-  out.state = std::move(st.state);
-  out.fit = std::move(st.fit);
+  // Back to the work set's numbering.
+  out.links = links_to_work(st.links, order);
+  out.state.resize(n);
+  out.fit.resize(n);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const std::uint32_t w = order.rank[i];
+    out.state[w] = st.state[i];
+    out.fit[w] = std::move(st.fit[i]);
+    for (auto& list : out.fit[w].side)
+      for (std::uint32_t& x : list) x = order.rank[x];
+  }
   return out;
 }
 
@@ -90,7 +102,11 @@ Result reconstruct(std::span<const Point> input, const Options& options) {
   const auto start = std::chrono::steady_clock::now();
   validate_input(input, options.max_points);
   const WorkSet work = make_work_set(input);
-  const NeighborIndex index(work.points);
+  // Internally the samples are numbered along a space-filling curve (memory locality only; the
+  // results are those of the work set's order, see spatial_order.h).
+  const SpatialOrder order = make_spatial_order(work.points);
+  const std::vector<Point> local = permute_points(work.points, order);
+  const NeighborIndex index(local, order.rank, order.unrank);
 
   Result result;
   result.stats.method = to_string(options.method);
@@ -98,8 +114,8 @@ Result reconstruct(std::span<const Point> input, const Options& options) {
   result.stats.threads = threads;
   Connection conn;
   switch (options.method) {
-    case Method::hnn_crust: conn.links = hnn_crust(index); break;
-    case Method::fitconnect: conn = run_fitconnect(index, options, result.stats); break;
+    case Method::hnn_crust: conn.links = links_to_work(hnn_crust(index), order); break;
+    case Method::fitconnect: conn = run_fitconnect(index, order, options, result.stats); break;
   }
   auto chains = extract_chains(conn.links);
   // Output positions in the work frame: blended (§4.4) or the raw samples.

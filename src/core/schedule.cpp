@@ -48,8 +48,10 @@ std::uint32_t IndexSet::lower_bound(std::uint32_t i) const {
   return static_cast<std::uint32_t>(word * 64 + std::countr_zero(words_[word]));
 }
 
-ReferenceSchedule::ReferenceSchedule(std::size_t n, std::uint64_t max_passes)
-    : pending_(n), max_passes_(max_passes) {
+ReferenceSchedule::ReferenceSchedule(std::size_t n, std::uint64_t max_passes,
+                                     std::span<const std::uint32_t> rank,
+                                     std::span<const std::uint32_t> unrank)
+    : pending_(n), rank_(rank), unrank_(unrank), max_passes_(max_passes) {
   for (std::uint32_t i = 0; i < n; ++i) pending_.insert(i);
 }
 
@@ -68,14 +70,16 @@ std::uint32_t ReferenceSchedule::next() {
     p = pending_.lower_bound(0);
   }
   successor_ = pending_.lower_bound(p + 1);
-  return p;
+  return sample(p);
 }
 
-std::unique_ptr<VisitSchedule> make_schedule(Schedule kind, std::size_t n, std::uint64_t max_passes) {
+std::unique_ptr<VisitSchedule> make_schedule(Schedule kind, std::size_t n, std::uint64_t max_passes,
+                                             std::span<const std::uint32_t> rank,
+                                             std::span<const std::uint32_t> unrank) {
   switch (kind) {
     case Schedule::reference: break;
   }
-  return std::make_unique<ReferenceSchedule>(n, max_passes);
+  return std::make_unique<ReferenceSchedule>(n, max_passes, rank, unrank);
 }
 
 }  // namespace fitconnect::detail

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "fitconnect/types.h"
@@ -53,19 +54,27 @@ class VisitSchedule {
 
 /// REF's order (§5.3): passes over U in ascending index order. The successor of the visited point
 /// is fixed before the visit; points re-entering U below it wait for the next pass.
+/// With a permutation `rank` (spatial_order.h), "index order" means ascending rank[p].
 class ReferenceSchedule final : public VisitSchedule {
  public:
-  ReferenceSchedule(std::size_t n, std::uint64_t max_passes);
-  void insert(std::uint32_t p) override { pending_.insert(p); }
-  void erase(std::uint32_t p) override { pending_.erase(p); }
-  [[nodiscard]] bool contains(std::uint32_t p) const override { return pending_.contains(p); }
+  ReferenceSchedule(std::size_t n, std::uint64_t max_passes,
+                    std::span<const std::uint32_t> rank = {},
+                    std::span<const std::uint32_t> unrank = {});
+  void insert(std::uint32_t p) override { pending_.insert(key(p)); }
+  void erase(std::uint32_t p) override { pending_.erase(key(p)); }
+  [[nodiscard]] bool contains(std::uint32_t p) const override { return pending_.contains(key(p)); }
   [[nodiscard]] std::size_t pending() const override { return pending_.size(); }
   std::uint32_t next() override;
   [[nodiscard]] std::uint64_t passes() const override { return passes_; }
   [[nodiscard]] bool cap_hit() const override { return cap_hit_; }
 
  private:
-  IndexSet pending_;
+  [[nodiscard]] std::uint32_t key(std::uint32_t p) const { return rank_.empty() ? p : rank_[p]; }
+  [[nodiscard]] std::uint32_t sample(std::uint32_t k) const {
+    return unrank_.empty() ? k : unrank_[k];
+  }
+  IndexSet pending_;  // of keys
+  std::span<const std::uint32_t> rank_, unrank_;
   std::uint64_t max_passes_;
   std::uint64_t passes_ = 0;
   bool in_pass_ = false;
@@ -74,6 +83,8 @@ class ReferenceSchedule final : public VisitSchedule {
 };
 
 /// A schedule for Options::schedule over n points, all initially pending.
-std::unique_ptr<VisitSchedule> make_schedule(Schedule kind, std::size_t n, std::uint64_t max_passes);
+std::unique_ptr<VisitSchedule> make_schedule(Schedule kind, std::size_t n, std::uint64_t max_passes,
+                                             std::span<const std::uint32_t> rank = {},
+                                             std::span<const std::uint32_t> unrank = {});
 
 }  // namespace fitconnect::detail

@@ -1,0 +1,139 @@
+// The internal spatial renumbering (spatial_order.h) is a memory layout only: with the permutation
+// passed to the k-d tree, the schedule and Q, the visit loop must produce exactly the links, states
+// and fits it produces on the work set's own numbering. Oracle: the loop run without a permutation.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <numeric>
+#include <random>
+
+#include "core/connect.h"
+#include "core/hnn_crust.h"
+#include "core/neighbors.h"
+#include "core/schedule.h"
+#include "core/spatial_order.h"
+#include "shapes.h"
+
+using namespace fitconnect;
+using namespace fitconnect::detail;
+
+namespace {
+
+struct LoopResult {
+  Links links;
+  std::vector<State> state;
+  std::vector<std::array<std::vector<std::uint32_t>, 2>> sides;
+  ConnectCounters counters;
+  std::uint64_t passes = 0;
+};
+
+LoopResult run_identity(const std::vector<Point>& pts) {
+  const NeighborIndex index(pts);
+  ConnectState st(index, make_schedule(Schedule::reference, pts.size(), 99999));
+  run_visit_loop(st, {});
+  LoopResult r{st.links, st.state, {}, st.counters, st.pending->passes()};
+  for (const PointFit& f : st.fit) r.sides.push_back(f.side);
+  return r;
+}
+
+LoopResult run_permuted(const std::vector<Point>& pts) {
+  const SpatialOrder order = make_spatial_order(pts);
+  const std::vector<Point> local = permute_points(pts, order);
+  const NeighborIndex index(local, order.rank, order.unrank);
+  ConnectState st(index, make_schedule(Schedule::reference, pts.size(), 99999, order.rank, order.unrank),
+                  order.rank, order.unrank);
+  run_visit_loop(st, {});
+  LoopResult r{links_to_work(st.links, order), std::vector<State>(pts.size()), {}, st.counters,
+               st.pending->passes()};
+  r.sides.resize(pts.size());
+  for (std::uint32_t i = 0; i < pts.size(); ++i) {
+    r.state[order.rank[i]] = st.state[i];
+    for (int s = 0; s < 2; ++s)
+      for (std::uint32_t x : st.fit[i].side[s]) r.sides[order.rank[i]][s].push_back(order.rank[x]);
+  }
+  return r;
+}
+
+std::vector<Point> noisy_circle(std::size_t n, double delta, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<Point> p(n);
+  for (Point& q : p) {
+    const double t = 2 * std::numbers::pi * test::uniform01(rng);
+    const double m = delta * test::uniform01(rng), a = 2 * std::numbers::pi * test::uniform01(rng);
+    q = {std::cos(t) + m * std::cos(a), std::sin(t) + m * std::sin(a)};
+  }
+  return p;
+}
+
+TEST(SpatialOrder, IsAPermutationThatKeepsNearPointsNear) {
+  const auto pts = noisy_circle(5000, 0.01, 3);
+  const SpatialOrder order = make_spatial_order(pts);
+  std::vector<std::uint32_t> sorted = order.rank;
+  std::sort(sorted.begin(), sorted.end());
+  for (std::uint32_t i = 0; i < sorted.size(); ++i) ASSERT_EQ(sorted[i], i);
+  for (std::uint32_t i = 0; i < pts.size(); ++i) ASSERT_EQ(order.unrank[order.rank[i]], i);
+  // Locality: consecutive internal indices are, on average, far closer than random pairs.
+  double consecutive = 0, input_order = 0;
+  for (std::size_t i = 1; i < pts.size(); ++i) {
+    const Point a = pts[order.rank[i - 1]], b = pts[order.rank[i]];
+    consecutive += std::hypot(a.x - b.x, a.y - b.y);
+    input_order += std::hypot(pts[i - 1].x - pts[i].x, pts[i - 1].y - pts[i].y);
+  }
+  EXPECT_LT(consecutive, 0.05 * input_order);
+}
+
+TEST(SpatialOrder, DegenerateInputs) {
+  EXPECT_EQ(make_spatial_order(std::vector<Point>{}).size(), 0u);
+  const auto same = make_spatial_order(std::vector<Point>(4, Point{2, 2}));  // one cell: by index
+  EXPECT_EQ(same.rank, (std::vector<std::uint32_t>{0, 1, 2, 3}));
+  const auto line = make_spatial_order(std::vector<Point>{{3, 0}, {1, 0}, {2, 0}, {0, 0}});
+  EXPECT_EQ(line.rank, (std::vector<std::uint32_t>{3, 1, 2, 0}));
+}
+
+TEST(SpatialOrder, KnnTiesGoByRankNotByInternalIndex) {
+  // A grid is full of exact distance ties; the permuted index must return, mapped back, exactly
+  // the lists of the unpermuted one (ties by the work-set index).
+  std::vector<Point> pts;
+  for (int y = 0; y < 12; ++y)
+    for (int x = 0; x < 12; ++x) pts.push_back({double(x), double(y)});
+  std::mt19937_64 rng(5);
+  std::shuffle(pts.begin(), pts.end(), rng);
+  const NeighborIndex plain(pts);
+  const SpatialOrder order = make_spatial_order(pts);
+  const std::vector<Point> local = permute_points(pts, order);
+  const NeighborIndex permuted(local, order.rank, order.unrank);
+  for (std::uint32_t w = 0; w < pts.size(); ++w)
+    for (std::size_t k : {1u, 4u, 9u, 70u, 143u}) {
+      const auto expected = plain.nearest_others(w, k);
+      auto got = permuted.nearest_others(order.unrank[w], k);
+      for (auto& x : got) x = order.rank[x];
+      ASSERT_EQ(got, expected) << "sample " << w << " k " << k;
+    }
+}
+
+TEST(SpatialOrder, VisitLoopIsUnchangedByTheRenumbering) {
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    const std::size_t n = 200 + 150 * seed;
+    const auto pts = noisy_circle(n, static_cast<double>(seed % 4) * 3.0 * 2 * std::numbers::pi / double(n), seed);
+    const LoopResult a = run_identity(pts), b = run_permuted(pts);
+    EXPECT_EQ(a.links, b.links) << "seed " << seed;
+    EXPECT_EQ(a.state, b.state) << "seed " << seed;
+    EXPECT_EQ(a.sides, b.sides) << "seed " << seed;
+    EXPECT_EQ(a.counters.visits, b.counters.visits) << "seed " << seed;
+    EXPECT_EQ(a.counters.operations, b.counters.operations) << "seed " << seed;
+    EXPECT_EQ(a.passes, b.passes) << "seed " << seed;
+  }
+}
+
+TEST(SpatialOrder, HnnCrustIsUnchangedByTheRenumbering) {
+  auto pts = test::circle(300);
+  std::mt19937_64 rng(2);
+  std::shuffle(pts.begin(), pts.end(), rng);
+  const NeighborIndex plain(pts);
+  const SpatialOrder order = make_spatial_order(pts);
+  const std::vector<Point> local = permute_points(pts, order);
+  const NeighborIndex permuted(local, order.rank, order.unrank);
+  EXPECT_EQ(links_to_work(hnn_crust(permuted), order), hnn_crust(plain));
+}
+
+}  // namespace
