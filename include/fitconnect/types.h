@@ -80,6 +80,15 @@ struct Sample {
 };
 
 /// Counters of a run. `operations` is the paper's Table 1 column: sum of fitted neighbourhood sizes.
+/// Wall time of each stage of reconstruct(), in seconds (they add up to about Stats::seconds).
+struct PhaseSeconds {
+  double prepare = 0.0;     ///< validation, unit frame, duplicates, spatial numbering
+  double neighbours = 0.0;  ///< k-d tree and the first k-NN lists
+  double connect = 0.0;     ///< the visit loop (or HNN-Crust)
+  double denoise = 0.0;     ///< blending (§4.4)
+  double output = 0.0;      ///< curves, per-sample records
+};
+
 struct Stats {
   std::string method;            ///< "fitconnect" or "hnn-crust"
   double seconds = 0.0;          ///< wall time of reconstruct()
@@ -90,6 +99,7 @@ struct Stats {
   bool pass_cap_hit = false;     ///< the loop stopped at Options::max_passes
   std::uint64_t duplicates = 0;  ///< input samples merged into an identical one
   unsigned threads = 1;          ///< threads used
+  PhaseSeconds phases;           ///< `seconds` split by stage (last, so aggregate order holds)
 };
 
 /// The output of reconstruct().

@@ -138,6 +138,13 @@ py::dict stats_dict(const Stats& s) {
   d["pass_cap_hit"] = s.pass_cap_hit;
   d["duplicates"] = s.duplicates;
   d["threads"] = s.threads;
+  py::dict phases;
+  phases["prepare"] = s.phases.prepare;
+  phases["neighbours"] = s.phases.neighbours;
+  phases["connect"] = s.phases.connect;
+  phases["denoise"] = s.phases.denoise;
+  phases["output"] = s.phases.output;
+  d["phases"] = phases;
   return d;
 }
 
@@ -584,7 +591,8 @@ void bind(py::module_& m) {
       .def_property_readonly(
           "stats", [](const PyResult& r) { return stats_dict(r.result.stats); },
           "Counters of the run as a dict: method, seconds, passes, visits, fits, operations "
-          "(the paper's Table 1 column), pass_cap_hit, duplicates, threads.")
+          "(the paper's Table 1 column), pass_cap_hit, duplicates, threads, phases (seconds per stage: "
+          "prepare, neighbours, connect, denoise, output).")
       .def(
           "to_json",
           [](const PyResult& r, bool details) {

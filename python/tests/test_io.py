@@ -33,8 +33,10 @@ def save_xy(points, path):
 
 
 def mask_seconds(text):
-    """The wall time is the only field that legitimately differs between two runs."""
-    return re.sub(r'"seconds":[-+0-9.eE]+', '"seconds":0', text)
+    """Wall times (the total and its split by phase) are the only fields that legitimately differ
+    between two runs."""
+    text = re.sub(r'"seconds":[-+0-9.eE]+', '"seconds":0', text)
+    return re.sub(r'"phases":\{[^}]*\}', '"phases":{}', text)
 
 
 def test_read_points_round_trips_text_exactly(tmp_path):

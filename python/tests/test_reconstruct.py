@@ -220,6 +220,10 @@ def test_stats_is_a_dict_of_counters(method):
     for key in ("passes", "visits", "fits", "operations", "duplicates", "threads"):
         assert isinstance(stats[key], int) and stats[key] >= 0, key
     assert isinstance(stats["pass_cap_hit"], bool) and stats["seconds"] >= 0
+    phases = stats["phases"]
+    assert set(phases) == {"prepare", "neighbours", "connect", "denoise", "output"}
+    assert all(v >= 0 for v in phases.values())
+    assert sum(phases.values()) <= stats["seconds"] * 1.01 + 1e-6
 
 
 def test_exact_duplicates_are_merged_and_reported():

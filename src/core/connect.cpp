@@ -234,8 +234,9 @@ void propagate(ConnectState& st) {
     while (q != kNone) {
       const std::uint32_t successor = st.affected.after(q);
       st.affected.erase(q);
-      for (std::uint32_t n : st.referrers[q])
+      st.referrers.for_each(q, [&](std::uint32_t n) {
         if (st.degree(n) > 0 && !is_consistent(st, n)) unlink_all(st, n);
+      });
       if (successor == kNone) break;
       q = st.affected.from(successor);
     }
@@ -376,7 +377,7 @@ void visit(ConnectState& st, std::uint32_t p) {
   }
   PointFit previous;
   if (grew) {
-    for (std::size_t j = before; j < knn.size(); ++j) st.referrers[knn[j]].push_back(p);
+    for (std::size_t j = before; j < knn.size(); ++j) st.referrers.add(knn[j], p);
     previous = std::exchange(st.fit[p], make_fit(st.points, p, knn.list(), SideOrder::if_conforming));
     ++st.counters.fits;
     st.changed = true;
@@ -414,12 +415,41 @@ void prefetch_neighbours(ConnectState& st, unsigned threads) {
   });
 }
 
+namespace {
+
+/// Memory prefetch for an upcoming visit (visit order is by index, so on large inputs each visit
+/// starts with cache misses on p's own records). Two stages: the records two visits ahead, then
+/// the heap data they point to one visit ahead. Hints only: no effect on results.
+void prefetch_records(const ConnectState& st, std::uint32_t q) {
+  if (q == kNone) return;
+  __builtin_prefetch(&st.state[q]);
+  __builtin_prefetch(&st.links[q]);
+  __builtin_prefetch(&st.knn[q]);
+  __builtin_prefetch(&st.fit[q]);
+  __builtin_prefetch(&st.points[q]);
+}
+void prefetch_heap(const ConnectState& st, std::uint32_t q) {
+  if (q == kNone) return;
+  const auto cached = st.knn[q].cached();
+  const std::size_t k = st.knn[q].size();
+  if (!cached.empty()) __builtin_prefetch(cached.data() + std::min(k, cached.size() - 1));
+  for (const auto& list : st.fit[q].side)
+    if (!list.empty()) __builtin_prefetch(list.data());
+  if (k < cached.size()) st.referrers.prefetch(cached[k]);
+}
+
+}  // namespace
+
 void run_visit_loop(ConnectState& st, const std::function<void(double)>& progress) {
   const double n = static_cast<double>(std::max<std::size_t>(st.size(), 1));
   std::uint64_t pass = 0;
   while (true) {
     const std::uint32_t p = st.pending->next();
     if (p == kNone) break;
+    if (st.size() > 4096) {  // small inputs stay in cache
+      prefetch_records(st, st.pending->peek(2));
+      prefetch_heap(st, st.pending->peek(1));
+    }
     if (st.pending->passes() != pass) {
       // A pass in which nothing changed would repeat forever (every remaining point is exhausted
       // and stuck): stop here instead of spinning to the pass cap as REF does (§7.1).

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <functional>
 #include <memory>
+#include <stdexcept>
 #include <vector>
 
 #include "core/curves.h"
@@ -98,6 +99,36 @@ class AffectedSet {
   std::span<const std::uint32_t> rank_, unrank_;
 };
 
+/// R(q) = {p : q ∈ K(p)} for every q (§5.2), append-only, in insertion order: one pool of entries
+/// chained per q. Appends are sequential in memory (a vector per q would allocate and scatter).
+class ReferrerLists {
+ public:
+  explicit ReferrerLists(std::size_t n) : head_(n, kNone), tail_(n, kNone) {}
+  /// Records that p's neighbourhood now holds q.
+  void add(std::uint32_t q, std::uint32_t p) {
+    if (pool_.size() >= kNone) throw std::length_error("fitconnect: neighbourhoods too large");
+    const auto e = static_cast<std::uint32_t>(pool_.size());
+    pool_.push_back({p, kNone});
+    if (tail_[q] == kNone) head_[q] = e;
+    else pool_[tail_[q]].next = e;
+    tail_[q] = e;
+  }
+  /// A memory hint: q's list will be appended to soon.
+  void prefetch(std::uint32_t q) const { __builtin_prefetch(&tail_[q]); }
+  /// Calls f(p) for every p with q ∈ K(p), in the order they were added.
+  template <class F>
+  void for_each(std::uint32_t q, F&& f) const {
+    for (std::uint32_t e = head_[q]; e != kNone; e = pool_[e].next) f(pool_[e].referrer);
+  }
+
+ private:
+  struct Entry {
+    std::uint32_t referrer, next;
+  };
+  std::vector<Entry> pool_;
+  std::vector<std::uint32_t> head_, tail_;
+};
+
 /// Everything the visit loop knows about the samples.
 struct ConnectState {
   /// `rank`/`unrank`: the permutation that defines index order (spatial_order.h); empty for the
@@ -111,7 +142,7 @@ struct ConnectState {
   std::vector<PointFit> fit;                         ///< Γ(p), L0(p), L1(p)
   std::vector<State> state;
   Links links;                                       ///< T0(p), T1(p)
-  std::vector<std::vector<std::uint32_t>> referrers;  ///< R(q) = {p : q ∈ K(p)}, append-only
+  ReferrerLists referrers;                           ///< R(q) = {p : q ∈ K(p)}, append-only
   std::unique_ptr<VisitSchedule> pending;            ///< U
   AffectedSet affected;                              ///< Q of the current visit
   ConnectCounters counters;

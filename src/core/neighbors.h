@@ -51,6 +51,8 @@ class GrowingNeighbors {
   [[nodiscard]] std::span<const std::uint32_t> list() const { return {cache_.data(), size_}; }
   [[nodiscard]] std::size_t size() const { return size_; }
   [[nodiscard]] std::uint32_t operator[](std::size_t j) const { return cache_[j]; }
+  /// The cached neighbours (K(p) and the prefetched ones beyond it).
+  [[nodiscard]] std::span<const std::uint32_t> cached() const { return cache_; }
   /// True when K(p) holds every other sample.
   [[nodiscard]] bool exhausted(const NeighborIndex& index) const { return size_ + 1 >= index.size(); }
   /// Extends K(p) to min(k, N - 1) entries.

@@ -22,6 +22,15 @@ namespace fitconnect {
 namespace {
 
 using namespace detail;
+using Clock = std::chrono::steady_clock;
+
+/// Seconds since `since`, and resets it to now (for Stats::phases).
+double lap(Clock::time_point& since) {
+  const auto now = Clock::now();
+  const double s = std::chrono::duration<double>(now - since).count();
+  since = now;
+  return s;
+}
 
 /// What a connectivity method produced on the distinct samples.
 struct Connection {
@@ -48,8 +57,10 @@ Connection run_fitconnect(const NeighborIndex& index, const SpatialOrder& order,
     return out;
   }
   auto schedule = make_schedule(options.schedule, n, options.max_passes, order.rank, order.unrank);
+  auto t = Clock::now();
   ConnectState st(index, std::move(schedule), order.rank, order.unrank);
   prefetch_neighbours(st, resolve_threads(options.threads));
+  stats.phases.neighbours += lap(t);
   run_visit_loop(st, options.progress);
   check_invariants(st, "reconstruction");
   stats.passes = st.pending->passes() - (st.counters.stalled ? 1 : 0);
@@ -99,30 +110,37 @@ void fill_sample_fit(Sample& s, const PointFit& f, std::uint32_t u, const WorkSe
 }  // namespace
 
 Result reconstruct(std::span<const Point> input, const Options& options) {
-  const auto start = std::chrono::steady_clock::now();
+  const auto start = Clock::now();
+  auto t = start;
   validate_input(input, options.max_points);
   const WorkSet work = make_work_set(input);
   // Internally the samples are numbered along a space-filling curve (memory locality only; the
   // results are those of the work set's order, see spatial_order.h).
   const SpatialOrder order = make_spatial_order(work.points);
   const std::vector<Point> local = permute_points(work.points, order);
-  const NeighborIndex index(local, order.rank, order.unrank);
-
   Result result;
+  result.stats.phases.prepare = lap(t);
+  const NeighborIndex index(local, order.rank, order.unrank);
+  result.stats.phases.neighbours = lap(t);
+
   result.stats.method = to_string(options.method);
   const unsigned threads = resolve_threads(options.threads);
   result.stats.threads = threads;
   Connection conn;
+  const double tree_seconds = result.stats.phases.neighbours;
   switch (options.method) {
     case Method::hnn_crust: conn.links = links_to_work(hnn_crust(index), order); break;
     case Method::fitconnect: conn = run_fitconnect(index, order, options, result.stats); break;
   }
-  auto chains = extract_chains(conn.links);
+  // run_fitconnect() booked its k-NN prefetch under neighbours; the rest since the tree is connect.
+  result.stats.phases.connect = lap(t) - (result.stats.phases.neighbours - tree_seconds);
   // Output positions in the work frame: blended (§4.4) or the raw samples.
   const std::vector<Point> positions =
       options.denoise && !conn.fit.empty() && !conn.state.empty()
           ? blend_positions(work.points, conn.state, conn.links, conn.fit, threads)
           : work.points;
+  result.stats.phases.denoise = lap(t);
+  auto chains = extract_chains(conn.links);
 
   // Per-sample data in the caller's indices; duplicates point at their representative.
   const auto n = static_cast<std::uint32_t>(input.size());
@@ -176,8 +194,8 @@ Result reconstruct(std::span<const Point> input, const Options& options) {
     curve.noise.rms = std::sqrt(sum2 / static_cast<double>(m));
     result.curves.push_back(std::move(curve));
   }
-  result.stats.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.stats.phases.output = lap(t);
+  result.stats.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return result;
 }
 

@@ -73,6 +73,12 @@ std::uint32_t ReferenceSchedule::next() {
   return sample(p);
 }
 
+std::uint32_t ReferenceSchedule::peek(int ahead) const {
+  std::uint32_t k = successor_;
+  for (int i = 1; i < ahead && k != kNoIndex; ++i) k = pending_.lower_bound(k + 1);
+  return k == kNoIndex ? kNoIndex : sample(k);
+}
+
 std::unique_ptr<VisitSchedule> make_schedule(Schedule kind, std::size_t n, std::uint64_t max_passes,
                                              std::span<const std::uint32_t> rank,
                                              std::span<const std::uint32_t> unrank) {

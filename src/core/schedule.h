@@ -46,6 +46,9 @@ class VisitSchedule {
   /// The next point to visit, called right before each visit; kNone when U is empty or the pass
   /// cap is reached.
   virtual std::uint32_t next() = 0;
+  /// A guess at the point visited `ahead` (1 or 2) visits after the current one, or kNone: only
+  /// a hint for prefetching memory, never used for a decision.
+  [[nodiscard]] virtual std::uint32_t peek(int ahead) const = 0;
   /// Passes started so far (Table 1's "# Iter").
   [[nodiscard]] virtual std::uint64_t passes() const = 0;
   /// True once next() refused to start a pass because of the cap.
@@ -65,6 +68,7 @@ class ReferenceSchedule final : public VisitSchedule {
   [[nodiscard]] bool contains(std::uint32_t p) const override { return pending_.contains(key(p)); }
   [[nodiscard]] std::size_t pending() const override { return pending_.size(); }
   std::uint32_t next() override;
+  [[nodiscard]] std::uint32_t peek(int ahead) const override;
   [[nodiscard]] std::uint64_t passes() const override { return passes_; }
   [[nodiscard]] bool cap_hit() const override { return cap_hit_; }
 

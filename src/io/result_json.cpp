@@ -136,7 +136,12 @@ std::string to_json(const Result& result, const WriteOptions& options) {
                       {"operations", s.operations},
                       {"pass_cap_hit", s.pass_cap_hit},
                       {"duplicates", s.duplicates},
-                      {"threads", s.threads}};
+                      {"threads", s.threads},
+                      {"phases", Json{{"prepare", s.phases.prepare},
+                                      {"neighbours", s.phases.neighbours},
+                                      {"connect", s.phases.connect},
+                                      {"denoise", s.phases.denoise},
+                                      {"output", s.phases.output}}}};
   if (options.details) {
     Json samples = Json::array();
     for (const Sample& smp : result.samples) samples.push_back(sample_json(smp));
@@ -222,6 +227,19 @@ Result parse_result_json(std::string_view text, const std::string& name) {
   r.stats.duplicates = count(member(st, "duplicates", name, sw), name, sw + ".duplicates");
   r.stats.threads =
       static_cast<unsigned>(count(member(st, "threads", name, sw), name, sw + ".threads"));
+  if (const auto ph = st.find("phases"); ph != st.end()) {  // optional: older files lack it
+    const std::string pw = sw + ".phases";
+    if (!ph->is_object()) bad(name, pw, "expected an object");
+    auto phase = [&](const char* key, double& out) {
+      if (const auto it = ph->find(key); it != ph->end())
+        out = number(*it, name, pw + "." + key);
+    };
+    phase("prepare", r.stats.phases.prepare);
+    phase("neighbours", r.stats.phases.neighbours);
+    phase("connect", r.stats.phases.connect);
+    phase("denoise", r.stats.phases.denoise);
+    phase("output", r.stats.phases.output);
+  }
 
   if (const auto it = doc.find("samples"); it != doc.end()) {
     const Json& samples = array(*it, name, "\"samples\"");
