@@ -417,25 +417,34 @@ void prefetch_neighbours(ConnectState& st, unsigned threads) {
 
 namespace {
 
-/// Memory prefetch for an upcoming visit (visit order is by index, so on large inputs each visit
-/// starts with cache misses on p's own records). Two stages: the records two visits ahead, then
-/// the heap data they point to one visit ahead. Hints only: no effect on results.
+/// Memory prefetch for the upcoming visits (visit order is by index, so on large inputs each visit
+/// starts in a cold part of memory). Three stages, each reading only what the previous visit's
+/// stage fetched: p's own records three visits ahead; p's neighbour list and its neighbours'
+/// records two ahead; the neighbours' side lists one ahead. Hints only: no effect on results.
 void prefetch_records(const ConnectState& st, std::uint32_t q) {
-  if (q == kNone) return;
   __builtin_prefetch(&st.state[q]);
   __builtin_prefetch(&st.links[q]);
   __builtin_prefetch(&st.knn[q]);
   __builtin_prefetch(&st.fit[q]);
   __builtin_prefetch(&st.points[q]);
 }
-void prefetch_heap(const ConnectState& st, std::uint32_t q) {
-  if (q == kNone) return;
+void prefetch_neighbourhood(const ConnectState& st, std::uint32_t q) {
   const auto cached = st.knn[q].cached();
-  const std::size_t k = st.knn[q].size();
-  if (!cached.empty()) __builtin_prefetch(cached.data() + std::min(k, cached.size() - 1));
+  const std::size_t m = std::min<std::size_t>(cached.size(), st.knn[q].size() + 1);
+  for (std::size_t j = 0; j < m && j < 16; ++j) {
+    prefetch_records(st, cached[j]);
+    st.referrers.prefetch(cached[j]);
+  }
+  if (m > 16) __builtin_prefetch(cached.data() + m - 1);
   for (const auto& list : st.fit[q].side)
     if (!list.empty()) __builtin_prefetch(list.data());
-  if (k < cached.size()) st.referrers.prefetch(cached[k]);
+}
+void prefetch_neighbour_fits(const ConnectState& st, std::uint32_t q) {
+  const auto cached = st.knn[q].cached();
+  const std::size_t m = std::min<std::size_t>(cached.size(), st.knn[q].size() + 1);
+  for (std::size_t j = 0; j < m && j < 16; ++j)
+    for (const auto& list : st.fit[cached[j]].side)
+      if (!list.empty()) __builtin_prefetch(list.data());
 }
 
 }  // namespace
@@ -447,8 +456,9 @@ void run_visit_loop(ConnectState& st, const std::function<void(double)>& progres
     const std::uint32_t p = st.pending->next();
     if (p == kNone) break;
     if (st.size() > 4096) {  // small inputs stay in cache
-      prefetch_records(st, st.pending->peek(2));
-      prefetch_heap(st, st.pending->peek(1));
+      if (const std::uint32_t q = st.pending->peek(3); q != kNone) prefetch_records(st, q);
+      if (const std::uint32_t q = st.pending->peek(2); q != kNone) prefetch_neighbourhood(st, q);
+      if (const std::uint32_t q = st.pending->peek(1); q != kNone) prefetch_neighbour_fits(st, q);
     }
     if (st.pending->passes() != pass) {
       // A pass in which nothing changed would repeat forever (every remaining point is exhausted

@@ -3,6 +3,7 @@
 // stage (connect, features) reads and updates; the rules of one visit are in visit().
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <algorithm>
 #include <functional>
@@ -99,13 +100,18 @@ class AffectedSet {
   std::span<const std::uint32_t> rank_, unrank_;
 };
 
-/// R(q) = {p : q ∈ K(p)} for every q (§5.2), append-only, in insertion order: one pool of entries
-/// chained per q. Appends are sequential in memory (a vector per q would allocate and scatter).
+/// R(q) = {p : q ∈ K(p)} for every q (§5.2), append-only, in insertion order. The first few
+/// referrers of each q sit inline in a flat array (indexed like the samples, so a visit finds
+/// those of its neighbours close together); the rest are chained in one pool.
 class ReferrerLists {
  public:
-  explicit ReferrerLists(std::size_t n) : head_(n, kNone), tail_(n, kNone) {}
+  explicit ReferrerLists(std::size_t n) : inline_(n), count_(n, 0), head_(n, kNone), tail_(n, kNone) {}
   /// Records that p's neighbourhood now holds q.
   void add(std::uint32_t q, std::uint32_t p) {
+    if (count_[q] < kInline) {
+      inline_[q][count_[q]++] = p;
+      return;
+    }
     if (pool_.size() >= kNone) throw std::length_error("fitconnect: neighbourhoods too large");
     const auto e = static_cast<std::uint32_t>(pool_.size());
     pool_.push_back({p, kNone});
@@ -113,19 +119,26 @@ class ReferrerLists {
     else pool_[tail_[q]].next = e;
     tail_[q] = e;
   }
-  /// A memory hint: q's list will be appended to soon.
-  void prefetch(std::uint32_t q) const { __builtin_prefetch(&tail_[q]); }
+  /// A memory hint: q's list will be read or appended to soon.
+  void prefetch(std::uint32_t q) const {
+    __builtin_prefetch(&inline_[q]);
+    __builtin_prefetch(&count_[q]);
+  }
   /// Calls f(p) for every p with q ∈ K(p), in the order they were added.
   template <class F>
   void for_each(std::uint32_t q, F&& f) const {
+    for (std::uint8_t i = 0; i < count_[q]; ++i) f(inline_[q][i]);
     for (std::uint32_t e = head_[q]; e != kNone; e = pool_[e].next) f(pool_[e].referrer);
   }
 
  private:
+  static constexpr std::uint8_t kInline = 6;
   struct Entry {
     std::uint32_t referrer, next;
   };
-  std::vector<Entry> pool_;
+  std::vector<std::array<std::uint32_t, kInline>> inline_;
+  std::vector<std::uint8_t> count_;  // inline entries used
+  std::vector<Entry> pool_;          // the overflow, chained per q from head_ to tail_
   std::vector<std::uint32_t> head_, tail_;
 };
 
