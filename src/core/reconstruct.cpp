@@ -94,10 +94,18 @@ void fill_sample_fit(Sample& s, const PointFit& f, std::uint32_t u, const WorkSe
   if (!f.exists()) return;
   const CircleFit& c = f.circle;
   const Point p = work.points[u];
-  std::vector<std::uint32_t> members{u};
-  members.insert(members.end(), f.side[0].begin(), f.side[0].end());
-  members.insert(members.end(), f.side[1].begin(), f.side[1].end());
-  const FitResiduals res = residuals(c, work.points, members);
+  // Residuals over {u} ∪ L0 ∪ L1 (no allocation: this runs on worker threads).
+  FitResiduals res;
+  double sum = 0.0;
+  auto add = [&](std::uint32_t q) {
+    const double r = c.residual(work.points[q]);
+    res.max_abs = std::max(res.max_abs, std::abs(r));
+    sum += r * r;
+  };
+  add(u);
+  for (const auto& list : f.side)
+    for (std::uint32_t q : list) add(q);
+  res.rms = std::sqrt(sum / static_cast<double>(f.size()));
   s.has_fit = true;
   s.fit_is_line = c.is_line;
   s.fit_center = work.to_original(c.is_line ? c.project(p) : c.center);
@@ -145,18 +153,17 @@ Result reconstruct(std::span<const Point> input, const Options& options) {
   // Per-sample data in the caller's indices; duplicates point at their representative.
   const auto n = static_cast<std::uint32_t>(input.size());
   result.samples.resize(n);
-  for (std::uint32_t i = 0; i < n; ++i) {
-    Sample& s = result.samples[i];
-    s.position = input[i];
-    const std::uint32_t u = work.unique_of[i];
-    const std::uint32_t rep = work.original[u];
-    if (rep != i) {
-      s.duplicate_of = rep;
-      ++result.stats.duplicates;
-    } else if (!conn.fit.empty()) {
-      fill_sample_fit(s, conn.fit[u], u, work);
+  parallel_for(n, threads, [&](std::size_t begin, std::size_t end) {
+    for (auto i = static_cast<std::uint32_t>(begin); i < end; ++i) {
+      Sample& s = result.samples[i];
+      s.position = input[i];
+      const std::uint32_t u = work.unique_of[i];
+      const std::uint32_t rep = work.original[u];
+      if (rep != i) s.duplicate_of = rep;
+      else if (!conn.fit.empty()) fill_sample_fit(s, conn.fit[u], u, work);
     }
-  }
+  });
+  result.stats.duplicates = n - work.points.size();
   for (auto& chain : chains) {
     // Closed curves wind counter-clockwise, starting at their smallest index.
     if (chain.closed && signed_area(chain.vertices, work.points) < 0)
