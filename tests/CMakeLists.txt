@@ -138,6 +138,11 @@ if(TARGET fitconnect_cli)
     STDOUT "64 points -> 1 curve \\(1 closed")
   fitconnect_cli_test(cli_ply_max_points ARGS reconstruct|${D}/small_circle.ply|--max-points|10 CODE 2
     STDERR "small_circle.ply:3: more than the limit of 10 points")
+  # The work limit: a clear error, exit 2, and no output file.
+  fitconnect_cli_test(cli_work_limit
+    ARGS reconstruct|${D}/small_circle.xy|--max-work|10|-o|${D}/work_limited.json CODE 2
+    STDERR "over the work limit of 10 \\(Options::max_operations, --max-work\\)"
+    CHECK "absent|${D}/work_limited.json")
   fitconnect_cli_test(cli_output_in_missing_folder
     ARGS reconstruct|${D}/small_circle.xy|${HNN}|-o|${D}/no_such_folder/out.json CODE 2
     STDERR "folder '.*no_such_folder' does not exist" CHECK "absent|${D}/no_such_folder")

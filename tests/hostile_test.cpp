@@ -118,6 +118,38 @@ TEST(Hostile, GridKeepsTheGuarantees) {
   EXPECT_FALSE(fc.stats.pass_cap_hit);
 }
 
+// A grid is not a set of curve samples: FitConnect's neighbourhoods grow for a long time there
+// (docs/robustness.md). Options::max_operations bounds that deterministically with a clear error.
+TEST(Hostile, WorkLimitStopsAGridWithAClearError) {
+  std::vector<Point> pts;
+  for (int i = 0; i < 100; ++i)
+    for (int j = 0; j < 100; ++j) pts.push_back({static_cast<double>(i), static_cast<double>(j)});
+  Options o;
+  o.max_operations = 200'000;
+  try {
+    (void)reconstruct(shuffled(pts, 3), o);
+    FAIL() << "expected LimitExceeded";
+  } catch (const LimitExceeded& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("over the work limit of 200000"), std::string::npos) << what;
+    EXPECT_NE(what.find("of 10000 samples still unsettled"), std::string::npos) << what;
+  }
+}
+
+TEST(Hostile, WorkLimitIsExactAndOffByDefault) {
+  const auto pts = shuffled(circle(300, 1.0), 4);
+  const Result free_run = reconstruct(pts, Options{});  // default: no limit
+  Options at_limit;
+  at_limit.max_operations = free_run.stats.operations;  // reaching the limit is allowed
+  const Result limited = reconstruct(pts, at_limit);
+  EXPECT_EQ(limited.stats.operations, free_run.stats.operations);
+  ASSERT_EQ(limited.curves.size(), free_run.curves.size());
+  EXPECT_EQ(limited.curves[0].indices, free_run.curves[0].indices);
+  Options below = at_limit;
+  below.max_operations = free_run.stats.operations - 1;
+  EXPECT_THROW((void)reconstruct(pts, below), LimitExceeded);
+}
+
 // ---------------------------------------------------------------- magnitudes
 
 /// The edge set of a result as index pairs (a < b).

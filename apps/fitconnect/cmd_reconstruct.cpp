@@ -26,6 +26,7 @@ struct ReconstructArgs {
   bool quiet = false;
   bool progress = false;
   std::uint64_t max_points = Options{}.max_points;
+  std::uint64_t max_work = 0;
   unsigned threads = 0;
   std::string render;  // picture of the result (cairo renderer); empty = none
 #if FITCONNECT_CLI_RENDER
@@ -65,6 +66,7 @@ int run(const ReconstructArgs& a) {
   options.method = parse_method(a.method);
   options.denoise = !a.no_denoise;
   options.max_points = a.max_points;
+  options.max_operations = a.max_work;
   options.threads = a.threads;
   // Progress on standard error (share of samples settled), for long runs: when stderr is a
   // terminal, or forced with --progress. The line is cleared when the run ends.
@@ -128,7 +130,7 @@ Action add_reconstruct_command(CLI::App& app) {
       "  fitconnect reconstruct points.xy -o curves.json    # write them (format from the name)\n"
       "  fitconnect reconstruct scan.ply -o - --format obj  # OBJ to standard output\n"
       "  cat points.csv | fitconnect reconstruct - --method hnn-crust -o curves.svg\n"
-      "Exit codes: 0 success, 2 bad usage or bad input (message on stderr), 1 internal error.");
+      "Exit codes: 0 success, 2 bad usage, bad input or the --max-work limit reached (message on stderr), 1 internal error.");
   sub->add_option("INPUT", args->input,
                   "Point file: text (x y per line, separated by spaces, tabs or a comma; '#' "
                   "comments, blank lines and one header line skipped) or PLY (ascii or "
@@ -161,6 +163,11 @@ Action add_reconstruct_command(CLI::App& app) {
                   "Refuse inputs with more points than this (default 50000000). Example: "
                   "--max-points 1000000")
       ->check(CLI::PositiveNumber);
+  sub->add_option("--max-work", args->max_work,
+                  "Stop with an error (exit 2, nothing written) once the fitted neighbourhoods add "
+                  "up to more than this many points (the 'operations' count of the stats); 0 = no "
+                  "limit (default). Bounds the time on inputs that are not curve samples, such as "
+                  "grids or filled areas. Example: --max-work 1000000000");
   sub->add_option("--threads", args->threads,
                   "Worker threads for the parallel stages; 0 = all cores (default). The result "
                   "does not depend on it.");

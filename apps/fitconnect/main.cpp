@@ -45,6 +45,9 @@ int main(int argc, char** argv) {
   } catch (const IoError& e) {
     std::cerr << "fitconnect: error: " << e.what() << '\n';
     return cli::kExitBadInput;
+  } catch (const LimitExceeded& e) {
+    std::cerr << e.what() << '\n';
+    return cli::kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "fitconnect: internal error: " << e.what() << '\n';
     return cli::kExitInternal;

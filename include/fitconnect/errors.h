@@ -18,6 +18,12 @@ class IoError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A limit the caller set was reached (Options::max_operations): the run stopped early and
+/// produced no result. The message says which limit and how to raise it.
+class LimitExceeded : public std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 /// A broken internal guarantee (degree > 2, a one-sided link, a curve that is not simple): a bug in
 /// fitconnect, never a property of the input. Thrown instead of returning silent garbage.
 class InternalError : public std::logic_error {

@@ -42,6 +42,11 @@ struct Options {
   bool denoise = true;  ///< move output vertices onto the blended fits (paper §4.4)
   std::uint64_t max_passes = 99999;  ///< safety net on the visit loop (REF's cap); Stats says if hit
   std::uint64_t max_points = 50'000'000;  ///< inputs larger than this are refused (InvalidInput)
+  /// Work limit: once the fitted neighbourhoods add up to more points than this
+  /// (Stats::operations), reconstruct() throws LimitExceeded instead of running on. 0 = none (the
+  /// default). A deterministic bound on time for inputs that are not curve samples (filled areas,
+  /// grids), where FitConnect's neighbourhoods grow without end in sight.
+  std::uint64_t max_operations = 0;
   unsigned threads = 0;  ///< worker threads for the parallel stages; 0 = all cores
   Schedule schedule = Schedule::reference;  ///< visit order of the FitConnect loop
   /// Called now and then with the fraction of samples settled (0..1), from the calling thread.

@@ -119,7 +119,9 @@ def _as_points(points: Any, name: str = "points") -> np.ndarray:
     return np.ascontiguousarray(array, dtype=np.float64)
 
 
-def reconstruct(points: Any, *, method: str = "fitconnect", denoise: bool = True) -> Result:
+def reconstruct(
+    points: Any, *, method: str = "fitconnect", denoise: bool = True, max_work: int = 0
+) -> Result:
     """Reconstructs the curves through a set of unordered 2D samples.
 
     Args:
@@ -130,6 +132,9 @@ def reconstruct(points: Any, *, method: str = "fitconnect", denoise: bool = True
         method: ``"fitconnect"`` (noisy samples, open curves, outliers, sharp corners) or
             ``"hnn-crust"`` (the noise-free base case, faster).
         denoise: move the output vertices onto the blended circle fits (FitConnect only).
+        max_work: stop with RuntimeError once the fitted neighbourhoods add up to more than this
+            many points (``stats["operations"]``); 0 (the default) = no limit. Bounds the time on
+            inputs that are not curve samples (grids, filled areas).
 
     Returns:
         A Result: ``curves`` (list of Curve), per-sample arrays (``sample_class``, ``noise``,
@@ -140,7 +145,8 @@ def reconstruct(points: Any, *, method: str = "fitconnect", denoise: bool = True
             the wrong type.
         ValueError: points do not have shape (N, 2), are empty, hold a NaN or infinite
             coordinate, or method is unknown.
-        RuntimeError: an internal guarantee broke (a bug in fitconnect; please report it).
+        RuntimeError: the work limit was reached (the message says so), or an internal guarantee
+            broke (a bug in fitconnect; please report it).
     """
     if not isinstance(method, str):
         raise TypeError(f"method must be a str, one of {METHODS}, got {type(method).__name__}")
@@ -148,7 +154,11 @@ def reconstruct(points: Any, *, method: str = "fitconnect", denoise: bool = True
         raise ValueError(f"unknown method {method!r}; expected one of {METHODS}")
     if not isinstance(denoise, (bool, np.bool_)):
         raise TypeError(f"denoise must be a bool, got {type(denoise).__name__}")
-    return _core.reconstruct(_as_points(points), method, bool(denoise))
+    if isinstance(max_work, (bool, np.bool_)) or not isinstance(max_work, (int, np.integer)):
+        raise TypeError(f"max_work must be an int, got {type(max_work).__name__}")
+    if max_work < 0:
+        raise ValueError(f"max_work must be >= 0, got {max_work}")
+    return _core.reconstruct(_as_points(points), method, bool(denoise), int(max_work))
 
 
 def _as_path(path: Any, name: str = "path") -> str:

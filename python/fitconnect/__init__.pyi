@@ -28,7 +28,9 @@ class SampleClass(enum.IntEnum):
     CORNER = 2
     REMOVED = 3
 
-def reconstruct(points: Any, *, method: str = "fitconnect", denoise: bool = True) -> Result:
+def reconstruct(
+    points: Any, *, method: str = "fitconnect", denoise: bool = True, max_work: int = 0
+) -> Result:
     """Reconstructs the curves through a set of unordered 2D samples ((N, 2) array-like)."""
 
 def read_points(path: PathLike) -> npt.NDArray[np.float64]:

@@ -74,7 +74,9 @@ class Result:
     def input_points(self) -> npt.NDArray[np.float64]:
         """The points the result was computed from, shape (N, 2), read-only."""
 
-def reconstruct(points: npt.NDArray[np.float64], method: str, denoise: bool) -> Result:
+def reconstruct(
+    points: npt.NDArray[np.float64], method: str, denoise: bool, max_work: int = 0
+) -> Result:
     """Unchecked core call: points must be C-contiguous float64 of shape (N, 2)."""
 
 def read_points(path: str) -> npt.NDArray[np.float64]:

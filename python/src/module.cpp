@@ -79,12 +79,14 @@ py::array per_sample(PyResult& r, std::optional<py::array>& cache, F f) {
   return *cache;
 }
 
-PyResult run_reconstruct(const PointArray& points, const std::string& method, bool denoise) {
+PyResult run_reconstruct(const PointArray& points, const std::string& method, bool denoise,
+                         std::uint64_t max_work) {
   if (points.ndim() != 2 || points.shape(1) != 2)
     throw InvalidInput("points must have shape (N, 2)");
   Options options;
   options.method = parse_method(method);
   options.denoise = denoise;
+  options.max_operations = max_work;
   const std::span<const Point> input(reinterpret_cast<const Point*>(points.data()),
                                      static_cast<std::size_t>(points.shape(0)));
   PyResult out;
@@ -310,6 +312,8 @@ void translate_exceptions() {
       PyErr_SetString(PyExc_ValueError, e.what());
     } catch (const IoError& e) {
       PyErr_SetString(PyExc_OSError, e.what());
+    } catch (const LimitExceeded& e) {
+      PyErr_SetString(PyExc_RuntimeError, e.what());
     } catch (const InternalError& e) {
       PyErr_SetString(PyExc_RuntimeError,
                       (std::string("fitconnect internal error (a bug, please report it): ") +
@@ -617,8 +621,8 @@ void bind(py::module_& m) {
       });
 
   m.def("reconstruct", &run_reconstruct, py::arg("points").noconvert(), py::arg("method"),
-        py::arg("denoise"),
-        "reconstruct(points, method, denoise) -> Result\n\n"
+        py::arg("denoise"), py::arg("max_work") = 0,
+        "reconstruct(points, method, denoise, max_work=0) -> Result\n\n"
         "The unchecked core call: points must be a C-contiguous float64 array of shape (N, 2). "
         "Use fitconnect.reconstruct(), which accepts any array-like and explains bad input.");
 

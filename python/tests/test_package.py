@@ -84,7 +84,9 @@ def test_package_stub_covers_all_exports():
 
 def test_reconstruct_signature_is_keyword_only_after_points():
     sig = inspect.signature(fitconnect.reconstruct)
-    assert list(sig.parameters) == ["points", "method", "denoise"]
+    assert list(sig.parameters) == ["points", "method", "denoise", "max_work"]
     assert sig.parameters["method"].kind is inspect.Parameter.KEYWORD_ONLY
+    assert sig.parameters["max_work"].kind is inspect.Parameter.KEYWORD_ONLY
     assert sig.parameters["method"].default == "fitconnect"
     assert sig.parameters["denoise"].default is True
+    assert sig.parameters["max_work"].default == 0

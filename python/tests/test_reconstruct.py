@@ -274,3 +274,18 @@ def test_repr_names_counts():
     result = fitconnect.reconstruct(np.vstack([circle(40), circle(40, c=(5, 0))]), method="hnn-crust")
     assert "2 curves (2 closed)" in repr(result)
     assert "closed, 40 vertices" in repr(result.curves[0])
+
+
+def test_max_work_stops_with_a_clear_runtime_error():
+    points = circle(200)
+    unlimited = fitconnect.reconstruct(points)
+    ops = unlimited.stats["operations"]
+    # Reaching the limit exactly is allowed and changes nothing.
+    same = fitconnect.reconstruct(points, max_work=ops)
+    assert [c.indices.tolist() for c in same.curves] == [c.indices.tolist() for c in unlimited.curves]
+    with pytest.raises(RuntimeError, match=r"over the work limit of 10 "):
+        fitconnect.reconstruct(points, max_work=10)
+    with pytest.raises(TypeError, match="max_work must be an int"):
+        fitconnect.reconstruct(points, max_work=1.5)
+    with pytest.raises(ValueError, match="max_work must be >= 0"):
+        fitconnect.reconstruct(points, max_work=-1)

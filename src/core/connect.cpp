@@ -449,7 +449,8 @@ void prefetch_neighbour_fits(const ConnectState& st, std::uint32_t q) {
 
 }  // namespace
 
-void run_visit_loop(ConnectState& st, const std::function<void(double)>& progress) {
+void run_visit_loop(ConnectState& st, const std::function<void(double)>& progress,
+                    std::uint64_t max_operations) {
   const double n = static_cast<double>(std::max<std::size_t>(st.size(), 1));
   std::uint64_t pass = 0;
   while (true) {
@@ -472,6 +473,14 @@ void run_visit_loop(ConnectState& st, const std::function<void(double)>& progres
       if (progress) progress(1.0 - static_cast<double>(st.pending->pending()) / n);
     }
     visit(st, p);
+    if (max_operations > 0 && st.counters.operations > max_operations)
+      throw LimitExceeded(
+          "fitconnect: stopped after fitting " + std::to_string(st.counters.operations) +
+          " points in " + std::to_string(st.pending->passes()) + " passes, over the work limit of " +
+          std::to_string(max_operations) + " (Options::max_operations, --max-work): " +
+          std::to_string(st.pending->pending()) + " of " + std::to_string(st.size()) +
+          " samples still unsettled. Inputs that are not samples of curves (filled areas, grids) "
+          "make the neighbourhoods grow without end; raise the limit, or try --method hnn-crust");
 #ifndef NDEBUG
     check_invariants(st, "a visit", true);
 #endif

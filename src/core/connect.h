@@ -214,8 +214,10 @@ void visit(ConnectState& st, std::uint32_t p);
 void prefetch_neighbours(ConnectState& st, unsigned threads);
 
 /// Runs the visit loop until U is empty (or the pass cap / a stall stops it). `progress` (may be
-/// empty) is called with the settled fraction now and then.
-void run_visit_loop(ConnectState& st, const std::function<void(double)>& progress);
+/// empty) is called with the settled fraction now and then. With max_operations > 0, throws
+/// LimitExceeded once Stats::operations passes it.
+void run_visit_loop(ConnectState& st, const std::function<void(double)>& progress,
+                    std::uint64_t max_operations = 0);
 
 /// Check of the invariants of §5.2 (G1, state/degree, pending set; with `deep` also G3 =
 /// Condition 4 with slot/side correspondence); throws InternalError naming the broken rule.

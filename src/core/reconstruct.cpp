@@ -61,7 +61,7 @@ Connection run_fitconnect(const NeighborIndex& index, const SpatialOrder& order,
   ConnectState st(index, std::move(schedule), order.rank, order.unrank);
   prefetch_neighbours(st, resolve_threads(options.threads));
   stats.phases.neighbours += lap(t);
-  run_visit_loop(st, options.progress);
+  run_visit_loop(st, options.progress, options.max_operations);
   check_invariants(st, "reconstruction");
   stats.passes = st.pending->passes() - (st.counters.stalled ? 1 : 0);
   stats.visits = st.counters.visits;
