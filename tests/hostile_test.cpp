@@ -4,8 +4,9 @@
 // must give a result that keeps the output guarantees (check_manifold) or a clear InvalidInput.
 //
 // Sizes are chosen so the suite stays fast under AddressSanitizer too; FitConnect itself is
-// super-linear on grids and lines today, so those cases use a few hundred points for it (the full
-// 1000 x 1000 grid and 10^4-point line are measured in docs/robustness.md, not here).
+// super-linear on grids and lines today, so those cases use a few hundred points for it, and the
+// full 1000 x 1000 grid runs (Release only) under a work limit, which ends it with a clear error
+// (the 10^4-point line is measured in docs/robustness.md).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -134,6 +135,28 @@ TEST(Hostile, WorkLimitStopsAGridWithAClearError) {
     EXPECT_NE(what.find("over the work limit of 200000"), std::string::npos) << what;
     EXPECT_NE(what.find("of 10000 samples still unsettled"), std::string::npos) << what;
   }
+}
+
+// The 1000 x 1000 grid with FitConnect: a clear error within a bounded time (about 5 s in
+// Release on the project machine). Too slow under the sanitizers, where the 100 x 100 case above
+// covers the same code.
+TEST(Hostile, MillionPointGridStopsAtTheWorkLimit) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "10^6 points: Release build only (the 100 x 100 grid covers this under ASan)";
+#else
+  std::vector<Point> pts;
+  pts.reserve(1'000'000);
+  for (int i = 0; i < 1000; ++i)
+    for (int j = 0; j < 1000; ++j) pts.push_back({static_cast<double>(i), static_cast<double>(j)});
+  Options o;
+  o.max_operations = 10'000'000;
+  try {
+    (void)reconstruct(shuffled(pts, 5), o);
+    FAIL() << "expected LimitExceeded";
+  } catch (const LimitExceeded& e) {
+    EXPECT_NE(std::string(e.what()).find("samples still unsettled"), std::string::npos) << e.what();
+  }
+#endif
 }
 
 TEST(Hostile, WorkLimitIsExactAndOffByDefault) {
