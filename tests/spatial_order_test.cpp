@@ -27,6 +27,19 @@ struct LoopResult {
   std::uint64_t passes = 0;
 };
 
+/// The samples renumbered as reconstruct() does it, with the k-d tree over them.
+struct Permuted {
+  explicit Permuted(const std::vector<Point>& pts)
+      : order(make_spatial_order(pts)),
+        local(permute_points(pts, order)),
+        index(local, order.rank, order.unrank) {}
+  Permuted(const Permuted&) = delete;  // index points into order and local
+  Permuted& operator=(const Permuted&) = delete;
+  SpatialOrder order;
+  std::vector<Point> local;
+  NeighborIndex index;
+};
+
 LoopResult run_identity(const std::vector<Point>& pts) {
   const NeighborIndex index(pts);
   ConnectState st(index, make_schedule(Schedule::reference, pts.size(), 99999));
@@ -37,10 +50,9 @@ LoopResult run_identity(const std::vector<Point>& pts) {
 }
 
 LoopResult run_permuted(const std::vector<Point>& pts) {
-  const SpatialOrder order = make_spatial_order(pts);
-  const std::vector<Point> local = permute_points(pts, order);
-  const NeighborIndex index(local, order.rank, order.unrank);
-  ConnectState st(index, make_schedule(Schedule::reference, pts.size(), 99999, order.rank, order.unrank),
+  const Permuted permuted(pts);
+  const SpatialOrder& order = permuted.order;
+  ConnectState st(permuted.index, make_schedule(Schedule::reference, pts.size(), 99999, order.rank, order.unrank),
                   order.rank, order.unrank);
   run_visit_loop(st, {});
   LoopResult r{links_to_work(st.links, order), std::vector<State>(pts.size()), {}, st.counters,
@@ -99,14 +111,12 @@ TEST(SpatialOrder, KnnTiesGoByRankNotByInternalIndex) {
   std::mt19937_64 rng(5);
   std::shuffle(pts.begin(), pts.end(), rng);
   const NeighborIndex plain(pts);
-  const SpatialOrder order = make_spatial_order(pts);
-  const std::vector<Point> local = permute_points(pts, order);
-  const NeighborIndex permuted(local, order.rank, order.unrank);
+  const Permuted permuted(pts);
   for (std::uint32_t w = 0; w < pts.size(); ++w)
     for (std::size_t k : {1u, 4u, 9u, 70u, 143u}) {
       const auto expected = plain.nearest_others(w, k);
-      auto got = permuted.nearest_others(order.unrank[w], k);
-      for (auto& x : got) x = order.rank[x];
+      auto got = permuted.index.nearest_others(permuted.order.unrank[w], k);
+      for (auto& x : got) x = permuted.order.rank[x];
       ASSERT_EQ(got, expected) << "sample " << w << " k " << k;
     }
 }
@@ -130,10 +140,8 @@ TEST(SpatialOrder, HnnCrustIsUnchangedByTheRenumbering) {
   std::mt19937_64 rng(2);
   std::shuffle(pts.begin(), pts.end(), rng);
   const NeighborIndex plain(pts);
-  const SpatialOrder order = make_spatial_order(pts);
-  const std::vector<Point> local = permute_points(pts, order);
-  const NeighborIndex permuted(local, order.rank, order.unrank);
-  EXPECT_EQ(links_to_work(hnn_crust(permuted), order), hnn_crust(plain));
+  const Permuted permuted(pts);
+  EXPECT_EQ(links_to_work(hnn_crust(permuted.index), permuted.order), hnn_crust(plain));
 }
 
 }  // namespace

@@ -1,7 +1,9 @@
 // Small inline vector operations on fitconnect::Point (internal).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <span>
 
 #include "fitconnect/types.h"
 
@@ -26,5 +28,19 @@ inline double squared_distance(Point a, Point b) { return squared_norm(a - b); }
 inline double distance(Point a, Point b) { return norm(a - b); }
 /// a rotated by +90 degrees.
 inline Point perp(Point a) { return {-a.y, a.x}; }
+
+/// An axis-aligned bounding box.
+struct Bounds {
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+/// The bounding box of a non-empty point set.
+inline Bounds bounds_of(std::span<const Point> pts) {
+  Bounds b{pts[0].x, pts[0].y, pts[0].x, pts[0].y};
+  for (const Point& p : pts) {
+    b.x0 = std::min(b.x0, p.x), b.x1 = std::max(b.x1, p.x);
+    b.y0 = std::min(b.y0, p.y), b.y1 = std::max(b.y1, p.y);
+  }
+  return b;
+}
 
 }  // namespace fitconnect::detail

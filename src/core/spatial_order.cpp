@@ -4,6 +4,8 @@
 #include <cmath>
 #include <utility>
 
+#include "core/geometry.h"
+
 namespace fitconnect::detail {
 namespace {
 
@@ -26,18 +28,16 @@ SpatialOrder make_spatial_order(std::span<const Point> points) {
   order.rank.resize(n);
   order.unrank.resize(n);
   if (n == 0) return order;
-  double x0 = points[0].x, x1 = x0, y0 = points[0].y, y1 = y0;
-  for (const Point& p : points) {
-    x0 = std::min(x0, p.x), x1 = std::max(x1, p.x);
-    y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
-  }
+  const Bounds box = bounds_of(points);
   // One scale for both axes (cells stay square); halves avoid overflow of the extent.
-  const double extent = std::max(0.5 * x1 - 0.5 * x0, 0.5 * y1 - 0.5 * y0);
+  const double extent = std::max(0.5 * box.x1 - 0.5 * box.x0, 0.5 * box.y1 - 0.5 * box.y0);
   const double to_cell = extent > 0.0 ? 2147483647.0 / extent : 0.0;  // 2^31 - 1 cells per half
   std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(n);
   for (std::uint32_t i = 0; i < n; ++i) {
-    const auto cx = static_cast<std::uint32_t>(std::clamp((0.5 * points[i].x - 0.5 * x0) * to_cell, 0.0, 4294967295.0));
-    const auto cy = static_cast<std::uint32_t>(std::clamp((0.5 * points[i].y - 0.5 * y0) * to_cell, 0.0, 4294967295.0));
+    auto cell = [&](double v, double lo) {
+      return static_cast<std::uint32_t>(std::clamp((0.5 * v - 0.5 * lo) * to_cell, 0.0, 4294967295.0));
+    };
+    const std::uint32_t cx = cell(points[i].x, box.x0), cy = cell(points[i].y, box.y0);
     keyed[i] = {spread_bits(cx) | (spread_bits(cy) << 1), i};
   }
   std::sort(keyed.begin(), keyed.end());

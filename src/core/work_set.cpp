@@ -5,6 +5,7 @@
 #include <numeric>
 #include <string>
 
+#include "core/geometry.h"
 #include "fitconnect/errors.h"
 
 namespace fitconnect::detail {
@@ -26,16 +27,12 @@ WorkSet make_work_set(std::span<const Point> input) {
   const auto n = static_cast<std::uint32_t>(input.size());
   w.unique_of.assign(n, 0);
   if (n == 0) return w;
-  double x0 = input[0].x, x1 = x0, y0 = input[0].y, y1 = y0;
-  for (const Point& p : input) {
-    x0 = std::min(x0, p.x), x1 = std::max(x1, p.x);
-    y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
-  }
+  const Bounds box = bounds_of(input);
   // Scale by a power of two near the bounding-box diagonal, without translating: multiplying by
   // 2^-e is exact, so no sample moves and small features far from the centre keep every bit
   // (subtracting a far-away centre would round them away, ALGORITHM.md §9.5).
   // The half-diagonal cannot overflow where the diagonal itself could (coordinates near ±1e308).
-  const double half_diag = std::hypot(0.5 * x1 - 0.5 * x0, 0.5 * y1 - 0.5 * y0);
+  const double half_diag = std::hypot(0.5 * box.x1 - 0.5 * box.x0, 0.5 * box.y1 - 0.5 * box.y0);
   int exponent = 0;
   if (half_diag > 0 && std::isfinite(half_diag)) {
     std::frexp(half_diag, &exponent);
