@@ -103,13 +103,17 @@ TEST(Hostile, CollinearPointsGiveOneOpenCurveInOrder) {
   EXPECT_EQ(check_line(fc, position), "");
 }
 
+/// An n x n grid of unit spacing, shuffled.
+std::vector<Point> shuffled_grid(int n, std::uint64_t seed) {
+  std::vector<Point> pts;
+  pts.reserve(static_cast<std::size_t>(n) * static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) pts.push_back({static_cast<double>(i), static_cast<double>(j)});
+  return shuffled(pts, seed);
+}
+
 TEST(Hostile, GridKeepsTheGuarantees) {
-  auto grid = [](int n) {
-    std::vector<Point> pts;
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j) pts.push_back({static_cast<double>(i), static_cast<double>(j)});
-    return shuffled(pts, 5);
-  };
+  auto grid = [](int n) { return shuffled_grid(n, 5); };
   const auto big = grid(300);
   const Result hnn = run(big, Method::hnn_crust);
   EXPECT_EQ(check_manifold(hnn, big.size()), "");
@@ -122,13 +126,10 @@ TEST(Hostile, GridKeepsTheGuarantees) {
 // A grid is not a set of curve samples: FitConnect's neighbourhoods grow for a long time there
 // (docs/robustness.md). Options::max_operations bounds that deterministically with a clear error.
 TEST(Hostile, WorkLimitStopsAGridWithAClearError) {
-  std::vector<Point> pts;
-  for (int i = 0; i < 100; ++i)
-    for (int j = 0; j < 100; ++j) pts.push_back({static_cast<double>(i), static_cast<double>(j)});
   Options o;
   o.max_operations = 200'000;
   try {
-    (void)reconstruct(shuffled(pts, 3), o);
+    (void)reconstruct(shuffled_grid(100, 3), o);
     FAIL() << "expected LimitExceeded";
   } catch (const LimitExceeded& e) {
     const std::string what = e.what();
@@ -144,14 +145,10 @@ TEST(Hostile, MillionPointGridStopsAtTheWorkLimit) {
 #if defined(__SANITIZE_ADDRESS__)
   GTEST_SKIP() << "10^6 points: Release build only (the 100 x 100 grid covers this under ASan)";
 #else
-  std::vector<Point> pts;
-  pts.reserve(1'000'000);
-  for (int i = 0; i < 1000; ++i)
-    for (int j = 0; j < 1000; ++j) pts.push_back({static_cast<double>(i), static_cast<double>(j)});
   Options o;
   o.max_operations = 10'000'000;
   try {
-    (void)reconstruct(shuffled(pts, 5), o);
+    (void)reconstruct(shuffled_grid(1000, 5), o);
     FAIL() << "expected LimitExceeded";
   } catch (const LimitExceeded& e) {
     EXPECT_NE(std::string(e.what()).find("samples still unsettled"), std::string::npos) << e.what();
