@@ -5,15 +5,12 @@
 #include <utility>
 
 #include "core/features.h"
+#include "core/geometry.h"
 #include "core/parallel.h"
 #include "fitconnect/errors.h"
 
 namespace fitconnect::detail {
 namespace {
-
-bool contains(const std::vector<std::uint32_t>& v, std::uint32_t x) {
-  return std::find(v.begin(), v.end(), x) != v.end();
-}
 
 /// One end of a removed link: put it back into play (§5.5). A CORNER dissolves completely (it
 /// needs both partners), demoting its other partner; a CURVE or TERMINUS becomes CONFORMING.
@@ -43,7 +40,7 @@ std::uint32_t farthest_consistent_neighbour(const ConnectState& st, std::uint32_
     const std::uint32_t q = list[j];
     const State s = st.state[q];
     if (s != State::conforming && s != State::terminus && s != State::curve) continue;
-    const int jq = st.fit[q].side_of(p);
+    const int jq = st.side_in(q, p);
     if (jq < 0) continue;
     if (s == State::curve) {
       if (st.slot_of(q, p) < 0) continue;  // a CURVE point never accepts a new partner
@@ -80,7 +77,7 @@ void update_links(ConnectState& st, std::uint32_t p) {
   for (int i = 0; i < 2; ++i) {
     const std::uint32_t c = cand[i];
     if (c == kNone || st.slot_of(p, c) >= 0) continue;
-    const int jc = st.fit[c].side_of(p);
+    const int jc = st.side_in(c, p);
     const int sp = st.free_slot(p);
     if (sp < 0 || jc < 0 || st.links[c][jc] != kNone) continue;  // cannot happen after F1/F2
     st.link(p, sp, c, jc);
@@ -96,7 +93,7 @@ void update_links(ConnectState& st, std::uint32_t p) {
   // F4: slot i must hold the partner from side list i.
   for (int s = 0; s < 2; ++s) {
     const std::uint32_t t = st.links[p][s];
-    if (t != kNone && st.fit[p].side_of(t) != s) {
+    if (t != kNone && st.side_in(p, t) != s) {
       std::swap(st.links[p][0], st.links[p][1]);
       break;
     }
@@ -106,7 +103,7 @@ void update_links(ConnectState& st, std::uint32_t p) {
     const std::uint32_t q = st.links[p][i];
     if (q == kNone) continue;
     const int rq = st.fit[p].rank_in(i, q);
-    const int jq = st.fit[q].side_of(p);
+    const int jq = st.side_in(q, p);
     if (rq < 0 || jq < 0) continue;
     const int rp = st.fit[q].rank_in(jq, p);
     const auto& a_list = st.fit[p].side[i];
@@ -142,7 +139,7 @@ void update_links(ConnectState& st, std::uint32_t p) {
       if (st.state[x] != State::conforming) continue;
       if (st.degree(x) == 1) {
         const std::uint32_t y = st.links[x][0] != kNone ? st.links[x][0] : st.links[x][1];
-        if (st.fit[p].side_of(y) == 1 - s) {
+        if (st.side_in(p, y) == 1 - s) {
           unlink_one(st, p, s);
           st.set_state(p, State::removed);
         }
@@ -187,7 +184,7 @@ bool bypassed_by_curve(const ConnectState& st, std::uint32_t p) {
     for (std::uint32_t first : st.links[a]) {
       std::uint32_t prev = a, cur = first;
       for (std::size_t guard = 0; guard < f.size() && cur != kNone && cur != a; ++guard) {
-        const int side = f.side_of(cur);
+        const int side = st.side_in(p, cur);
         if (side < 0 || st.state[cur] != State::curve) break;
         if (side == 1) return true;
         const std::uint32_t next = st.links[cur][0] == prev ? st.links[cur][1] : st.links[cur][0];
@@ -260,6 +257,19 @@ ConnectState::ConnectState(const NeighborIndex& idx, std::unique_ptr<VisitSchedu
   affected.set_order(order_rank, order_unrank);
   side_marks.stamp.assign(idx.size(), 0);
   chain_marks.stamp.assign(idx.size(), 0);
+}
+
+int ConnectState::side_in(std::uint32_t owner, std::uint32_t q) const {
+  const PointFit& f = fit[owner];
+  const std::size_t m = f.size() - 1;  // fitted neighbours: K(owner)[0, m)
+  if (m == 0 || q == owner) return -1;
+  const Point o = points[owner];
+  const double dq = squared_distance(o, points[q]), dl = squared_distance(o, points[knn[owner][m - 1]]);
+  // Clear cases by distance; a near-tie (where K(p)'s order also depends on the tie rule and on
+  // how the tree rounded) is settled by searching the lists.
+  if (dq < dl * (1.0 - 1e-9)) return outward_key(f.circle, o, points[q]) < 0.0 ? 0 : 1;
+  if (dq > dl * (1.0 + 1e-9)) return -1;
+  return f.side_of(q);
 }
 
 void ConnectState::set_state(std::uint32_t p, State s) {
@@ -349,8 +359,8 @@ bool is_consistent(const ConnectState& st, std::uint32_t n) {
   for (int i = 0; i < 2; ++i) {
     const std::uint32_t t = st.links[n][i];
     if (t == kNone || st.state[t] == State::corner) continue;
+    if (st.side_in(n, t) != i) return false;  // rule 2: slot/side correspondence
     const auto& list = st.fit[n].side[i];
-    if (!contains(list, t)) return false;  // rule 2: slot/side correspondence
     const std::uint32_t walked = mark_chain(st, n, i, list);
     for (std::uint32_t x : list)  // rule 3: every fixed point on this side is on n's chain
       if (is_on_curve(st.state[x]) && !st.chain_marks.has(x, walked)) return false;
@@ -502,6 +512,10 @@ void check_invariants(const ConnectState& st, const char* where, bool deep) {
       fail("an unlinkable state holds a link");
     if (s == State::conforming && deg > 1) fail("a pending point with two links");
     if (is_pending(s) != st.pending->contains(p)) fail("pending set out of step with the state");
+    // side_in() relies on the fit being a prefix of K(p): check it against the lists.
+    if (deep)
+      for (std::uint32_t q : st.knn[p].cached())
+        if (st.side_in(p, q) != st.fit[p].side_of(q)) fail("side_in() disagrees with the side lists");
     // G3 (REF's per-visit assertion), except corner rule 1, which REF repairs lazily (above).
     if (deep && deg > 0 && s != State::corner && !is_consistent(st, p))
       fail("Condition 4 (G3) does not hold");

@@ -173,6 +173,11 @@ struct ConnectState {
   [[nodiscard]] int slot_of(std::uint32_t p, std::uint32_t q) const {
     return links[p][0] == q ? 0 : links[p][1] == q ? 1 : -1;
   }
+  /// The side list of fit[owner] that holds q (0 or 1), or -1 when q is not in that fit, in O(1)
+  /// instead of a search of the lists: the fitted neighbours are always the first |fit| - 1
+  /// entries of K(owner) (a revert restores an earlier, shorter prefix), so membership is a
+  /// distance comparison with the last of them, and the side is the sign make_fit() split by.
+  [[nodiscard]] int side_in(std::uint32_t owner, std::uint32_t q) const;
   /// Sets the state and keeps U in step with it.
   void set_state(std::uint32_t p, State s);
   /// Links p (slot sp) and q (slot sq); both slots must be free.

@@ -23,7 +23,7 @@ std::uint32_t other_partner(const ConnectState& st, std::uint32_t at, std::uint3
 std::uint32_t terminus_candidate(const ConnectState& st, std::uint32_t p) {
   if (st.state[p] != State::conforming || st.degree(p) != 1) return kNone;
   const std::uint32_t a = st.links[p][0] != kNone ? st.links[p][0] : st.links[p][1];
-  const int s = st.fit[p].side_of(a);
+  const int s = st.side_in(p, a);
   if (s < 0) return kNone;
   // REF-BUG fix (§5.4 B): a partner without a second link is simply not a candidate.
   const std::uint32_t b = other_partner(st, a, p);
@@ -31,7 +31,7 @@ std::uint32_t terminus_candidate(const ConnectState& st, std::uint32_t p) {
   const std::uint32_t c = other_partner(st, b, a);
   if (c == kNone) return kNone;
   if (st.state[b] != State::curve || st.state[c] != State::curve) return kNone;
-  if (st.fit[p].side_of(b) != s || st.fit[p].side_of(c) != s) return kNone;
+  if (st.side_in(p, b) != s || st.side_in(p, c) != s) return kNone;
   return a;
 }
 
@@ -39,7 +39,7 @@ bool terminus_by_inconsistency(ConnectState& st, std::uint32_t p, std::uint32_t 
                                const PointFit& previous) {
   // The refit may mirror the side labels (the centre can flip sides): identify the feature's side
   // by the list holding the partner, not by the old index (§9.12).
-  const int s = st.fit[p].side_of(partner);
+  const int s = st.side_in(p, partner);
   const int slot = st.slot_of(p, partner);
   if (s < 0 || slot < 0 || !st.fit[p].side[1 - s].empty()) return false;
   const auto& list = st.fit[p].side[s];
@@ -51,7 +51,7 @@ bool terminus_by_inconsistency(ConnectState& st, std::uint32_t p, std::uint32_t 
   st.fit[p] = previous;
   st.set_state(p, State::terminus);
   st.affected.insert(p);
-  const int keep = st.fit[p].side_of(partner);
+  const int keep = st.side_in(p, partner);
   if (keep >= 0 && st.slot_of(p, partner) != keep) std::swap(st.links[p][0], st.links[p][1]);
   return true;
 }
@@ -63,14 +63,14 @@ namespace {
 void attach_open_end(ConnectState& st, std::uint32_t p) {
   const PointFit& f = st.fit[p];
   const std::uint32_t partner = st.links[p][0] != kNone ? st.links[p][0] : st.links[p][1];
-  int s = f.side_of(partner);
+  int s = st.side_in(p, partner);
   if (s < 0) s = st.slot_of(p, partner);
   std::uint32_t x = kNone;
   int count = 0;
   for (std::uint32_t q : f.side[1 - s])
     if (st.state[q] == State::nonconforming) x = q, ++count;
   if (count == 1 && st.degree(x) == 0) {
-    st.link(p, st.free_slot(p), x, st.fit[x].side_of(p) == 0 ? 0 : 1);
+    st.link(p, st.free_slot(p), x, st.side_in(x, p) == 0 ? 0 : 1);
     st.set_state(x, State::terminus);
     st.set_state(p, State::curve);
     st.affected.insert(p);
