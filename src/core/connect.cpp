@@ -40,13 +40,11 @@ std::uint32_t farthest_consistent_neighbour(const ConnectState& st, std::uint32_
     const std::uint32_t q = list[j];
     const State s = st.state[q];
     if (s != State::conforming && s != State::terminus && s != State::curve) continue;
+    // A CURVE point never accepts a new partner: test that first, it needs no look at q's fit.
+    if (s == State::curve && st.slot_of(q, p) < 0) continue;
     const int jq = st.side_in(q, p);
     if (jq < 0) continue;
-    if (s == State::curve) {
-      if (st.slot_of(q, p) < 0) continue;  // a CURVE point never accepts a new partner
-    } else if (st.links[q][jq] != kNone && st.links[q][jq] != p) {
-      continue;
-    }
+    if (s != State::curve && st.links[q][jq] != kNone && st.links[q][jq] != p) continue;
     return q;
   }
   return kNone;
@@ -513,9 +511,15 @@ void check_invariants(const ConnectState& st, const char* where, bool deep) {
     if (s == State::conforming && deg > 1) fail("a pending point with two links");
     if (is_pending(s) != st.pending->contains(p)) fail("pending set out of step with the state");
     // side_in() relies on the fit being a prefix of K(p): check it against the lists.
-    if (deep)
-      for (std::uint32_t q : st.knn[p].cached())
-        if (st.side_in(p, q) != st.fit[p].side_of(q)) fail("side_in() disagrees with the side lists");
+    if (deep) {
+      const PointFit& f = st.fit[p];
+      for (int side = 0; side < 2; ++side)
+        for (std::uint32_t q : f.side[side])
+          if (st.side_in(p, q) != side) fail("side_in() disagrees with the side lists");
+      const auto cached = st.knn[p].cached();
+      for (std::size_t j = f.size() - 1; j < cached.size(); ++j)
+        if (st.side_in(p, cached[j]) != -1) fail("side_in() finds a point outside the fit");
+    }
     // G3 (REF's per-visit assertion), except corner rule 1, which REF repairs lazily (above).
     if (deep && deg > 0 && s != State::corner && !is_consistent(st, p))
       fail("Condition 4 (G3) does not hold");

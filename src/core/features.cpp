@@ -153,26 +153,28 @@ bool try_sharp_corner(ConnectState& st, std::uint32_t p) {
   if (starts.size() < 2) return false;
   auto in_d = [&](std::uint32_t x) { return x != kNone && st.side_marks.has(x, in_d_tag); };
   const std::uint32_t traced_tag = st.chain_marks.fresh();
-  std::vector<std::uint32_t> d;
-  d.insert(d.end(), f.side[0].begin(), f.side[0].end());
-  d.insert(d.end(), f.side[1].begin(), f.side[1].end());
 
-  // 1. Trace the curve runs through the neighbourhood, starting from CURVE points by index.
+  // 1. Trace the curve runs through the neighbourhood. REF starts from the CURVE points by index;
+  // a run is the same path whichever of its points it is traced from, and any through-run ends
+  // the test, so only the order of the open runs depends on it: each is keyed by the first of
+  // its CURVE points in index order, and they are sorted by that key at the end (no sort of all
+  // starts, which most visits would pay for before finding a through-run).
   struct Run {
     std::vector<std::uint32_t> points;  // inner end first, exit end last
     std::uint32_t exit = kNone;         // the partner outside D of the last point
+    std::uint32_t first = kNone;        // the smallest order_of() of its CURVE points
   };
   std::vector<Run> open_runs;
-  std::sort(starts.begin(), starts.end(),
-            [&](std::uint32_t a, std::uint32_t b) { return st.order_of(a) < st.order_of(b); });
   for (std::uint32_t m : starts) {
     if (st.chain_marks.has(m, traced_tag)) continue;
-    std::vector<std::uint32_t> seq[2];
+    thread_local std::vector<std::uint32_t> seq[2];  // scratch: most runs are traced and dropped
+    seq[0].clear();
+    seq[1].clear();
     bool exits[2] = {false, false};
     std::uint32_t exit_point[2] = {kNone, kNone};
     for (int dir = 0; dir < 2; ++dir) {
       std::uint32_t prev = m, cur = st.links[m][dir];
-      for (std::size_t guard = 0; guard <= d.size(); ++guard) {
+      for (std::size_t guard = 0; guard < f.size(); ++guard) {
         if (cur == kNone || cur == m) break;
         if (!in_d(cur)) {
           exits[dir] = cur != p;
@@ -185,18 +187,27 @@ bool try_sharp_corner(ConnectState& st, std::uint32_t p) {
         cur = next;
       }
     }
+    st.chain_marks.stamp[m] = traced_tag;
+    for (const auto& s : seq)
+      for (std::uint32_t x : s) st.chain_marks.stamp[x] = traced_tag;
+    if (exits[0] && exits[1]) return false;  // 2. a through-run: nothing happens
+    if (exits[0] == exits[1]) continue;
+    if (open_runs.size() == 2) return false;  // a third open run: a T-junction (unsupported)
     Run run;
     run.points.assign(seq[0].rbegin(), seq[0].rend());
     run.points.push_back(m);
     run.points.insert(run.points.end(), seq[1].begin(), seq[1].end());
-    for (std::uint32_t x : run.points) st.chain_marks.stamp[x] = traced_tag;
-    if (exits[0] && exits[1]) return false;  // 2. a through-run: nothing happens
-    if (exits[0] == exits[1]) continue;
     if (exits[0]) std::reverse(run.points.begin(), run.points.end());
     run.exit = exits[0] ? exit_point[0] : exit_point[1];
+    for (std::uint32_t x : run.points)
+      if (st.state[x] == State::curve) run.first = std::min(run.first, st.order_of(x));
     open_runs.push_back(std::move(run));
   }
   if (open_runs.size() != 2) return false;  // more would be a T-junction (unsupported)
+  if (open_runs[1].first < open_runs[0].first) std::swap(open_runs[0], open_runs[1]);
+  std::vector<std::uint32_t> d;
+  d.insert(d.end(), f.side[0].begin(), f.side[0].end());
+  d.insert(d.end(), f.side[1].begin(), f.side[1].end());
 
   // 3. Angle test: where each run leaves the neighbourhood disc, seen from p, <= 60 degrees.
   double rho = 0.0;  // the disc's radius (computed only now: most visits never get here)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <utility>
 
@@ -42,7 +43,7 @@ using Keyed = std::pair<double, std::uint32_t>;  // (order key, kNN rank)
 /// Sorts by `less` (a strict total order), in O(n + moves): insertion sort while the input is
 /// nearly sorted, std::sort once the moves show it is not.
 template <class Less>
-void sort_nearly_sorted(std::vector<Keyed>& v, Less less) {
+void sort_nearly_sorted(std::span<Keyed> v, Less less) {
   std::size_t budget = 4 * v.size() + 32;
   for (std::size_t i = 1; i < v.size(); ++i) {
     const Keyed x = v[i];
@@ -81,8 +82,9 @@ struct OutwardL1 {
 };
 
 /// Condition 3 on given far ends t0 (of L0) and t1 (of L1); both lists non-empty.
+/// `neighbours_checked`: the caller has already made sure no neighbour is at the centre.
 bool conforming_with_ends(const PointFit& fit, std::span<const Point> points, std::uint32_t p,
-                          std::uint32_t t0, std::uint32_t t1) {
+                          std::uint32_t t0, std::uint32_t t1, bool neighbours_checked = false) {
   const CircleFit& c = fit.circle;
   if (c.is_line) {
     // L0 holds u < 0 by construction; L1's far end must be strictly beyond p.
@@ -91,9 +93,10 @@ bool conforming_with_ends(const PointFit& fit, std::span<const Point> points, st
   // A fitted point at the centre has no angle: the fit cannot order it (§9.6).
   const double tiny = 1e-12 * c.radius;
   if (closer_than(points[p], c.center, tiny)) return false;
-  for (int s = 0; s < 2; ++s)
-    for (std::uint32_t q : fit.side[static_cast<std::size_t>(s)])
-      if (closer_than(points[q], c.center, tiny)) return false;
+  if (!neighbours_checked)
+    for (int s = 0; s < 2; ++s)
+      for (std::uint32_t q : fit.side[static_cast<std::size_t>(s)])
+        if (closer_than(points[q], c.center, tiny)) return false;
   const Point ph = c.project(points[p]), h0 = c.project(points[t0]), h1 = c.project(points[t1]);
   const double d = squared_distance(h0, h1);
   return d > squared_distance(ph, h0) && d > squared_distance(ph, h1);
@@ -101,7 +104,7 @@ bool conforming_with_ends(const PointFit& fit, std::span<const Point> points, st
 
 /// Rewrites `list` (currently in kNN order) in the outward order given by `keyed`'s sort.
 template <class Less>
-void sort_list(std::vector<std::uint32_t>& list, std::vector<Keyed>& keyed, Less less) {
+void sort_list(std::vector<std::uint32_t>& list, std::span<Keyed> keyed, Less less) {
   sort_nearly_sorted(keyed, less);
   thread_local std::vector<std::uint32_t> copy;
   copy.assign(list.begin(), list.end());
@@ -116,42 +119,68 @@ PointFit make_fit(std::span<const Point> points, std::uint32_t p,
   // Scratch buffers reused across calls (one set per thread): make_fit runs once per visit. The
   // fitted points are gathered once into `local` (p first), which the fit and the keys then scan.
   thread_local std::vector<Point> local;
-  thread_local std::vector<double> keys;
   thread_local std::vector<Keyed> below, above;
+  thread_local std::vector<std::uint32_t> ids[2];
   local.resize(neighbours.size() + 1);
   local[0] = points[p];
   for (std::size_t j = 0; j < neighbours.size(); ++j) local[j + 1] = points[neighbours[j]];
   fit.circle = fit_circle(local);
   if (!fit.circle.valid) return fit;
+  const CircleFit& c = fit.circle;
 
-  // Split by the sign of the signed position along the fit, relative to p (θ(p) = 0); each list
-  // keeps the kNN order for now, and each key remembers its rank within its list.
-  keys.resize(neighbours.size());
-  std::size_t negative = 0;
-  for (std::size_t j = 0; j < neighbours.size(); ++j) {
-    keys[j] = order_key(fit.circle, local[0], local[j + 1]);
-    negative += keys[j] < 0.0 ? 1 : 0;
+  // One pass: the signed position along the fit relative to p (θ(p) = 0) splits the neighbours,
+  // each list in kNN order for now, each key remembering its rank within its list; on the way,
+  // the far end of each side (the last element of its outward order, all Condition 3 needs: L0
+  // outward is decreasing key with later ranks first on ties, L1 increasing key, earlier first)
+  // and the nearest squared distance of a neighbour to the centre (Condition 3 rejects a fitted
+  // point at the centre).
+  // Scratch sized once for the worst case and written by index (no growth checks in the loop).
+  const std::size_t n = neighbours.size();
+  if (below.size() < n) below.resize(n), above.resize(n), ids[0].resize(n), ids[1].resize(n);
+  std::uint32_t count0 = 0, count1 = 0, far0 = 0, far1 = 0;
+  double nearest_to_centre = std::numeric_limits<double>::infinity();
+  const Point pc = local[0] - c.center;
+  for (std::size_t j = 0; j < n; ++j) {
+    double key;
+    if (c.is_line) {
+      key = order_key(c, local[0], local[j + 1]);
+    } else {
+      // order_key(), written out to share q - c with the centre test.
+      const Point b = local[j + 1] - c.center;
+      const double cr = cross(pc, b), dt = dot(pc, b), d = std::abs(cr) + std::abs(dt);
+      nearest_to_centre = std::min(nearest_to_centre, squared_norm(b));
+      const double u = d == 0.0 ? 0.0 : 1.0 - dt / d;
+      key = d == 0.0 ? 0.0 : cr >= 0.0 ? u : -u;
+    }
+    if (key < 0.0) {
+      if (count0 == 0 || key < below[far0].first) far0 = count0;
+      below[count0] = {key, count0};
+      ids[0][count0++] = neighbours[j];
+    } else {
+      if (count1 == 0 || key >= above[far1].first) far1 = count1;
+      above[count1] = {key, count1};
+      ids[1][count1++] = neighbours[j];
+    }
   }
-  below.clear();
-  above.clear();
-  fit.side[0].reserve(negative);
-  fit.side[1].reserve(neighbours.size() - negative);
-  for (std::size_t j = 0; j < neighbours.size(); ++j) {
-    const int s = keys[j] < 0.0 ? 0 : 1;
-    auto& list = fit.side[static_cast<std::size_t>(s)];
-    (s == 0 ? below : above).emplace_back(keys[j], static_cast<std::uint32_t>(list.size()));
-    list.push_back(neighbours[j]);
-  }
+  fit.side[0].assign(ids[0].begin(), ids[0].begin() + count0);
+  fit.side[1].assign(ids[1].begin(), ids[1].begin() + count1);
   if (!fit.side[0].empty() && !fit.side[1].empty()) {
-    // The far ends (the last element of each outward order) are all Condition 3 needs.
-    const Keyed e0 = *std::max_element(below.begin(), below.end(), OutwardL0{});
-    const Keyed e1 = *std::max_element(above.begin(), above.end(), OutwardL1{});
-    fit.conforming =
-        conforming_with_ends(fit, points, p, fit.side[0][e0.second], fit.side[1][e1.second]);
+    const std::uint32_t t0 = fit.side[0][far0], t1 = fit.side[1][far1];
+    if (c.is_line) {
+      fit.conforming = conforming_with_ends(fit, points, p, t0, t1);
+    } else {
+      // The centre test of conforming_with_ends() on the distance found above, where its squared
+      // form is exact (the same products and sums); otherwise the general test.
+      const double tiny = 1e-12 * c.radius, l2 = tiny * tiny;
+      if (l2 > 1e-290 && l2 < 1e290)
+        fit.conforming = !(nearest_to_centre < l2) && conforming_with_ends(fit, points, p, t0, t1, true);
+      else
+        fit.conforming = conforming_with_ends(fit, points, p, t0, t1);
+    }
   }
   if (order == SideOrder::always || fit.conforming) {
-    sort_list(fit.side[0], below, OutwardL0{});
-    sort_list(fit.side[1], above, OutwardL1{});
+    sort_list(fit.side[0], {below.data(), count0}, OutwardL0{});
+    sort_list(fit.side[1], {above.data(), count1}, OutwardL1{});
   } else {
     fit.ordered = false;
   }
