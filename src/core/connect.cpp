@@ -261,8 +261,10 @@ int ConnectState::side_in(std::uint32_t owner, std::uint32_t q) const {
   const PointFit& f = fit[owner];
   const std::size_t m = f.size() - 1;  // fitted neighbours: K(owner)[0, m)
   if (m == 0 || q == owner) return -1;
+  const std::uint32_t last = knn[owner][m - 1];
   const Point o = points[owner];
-  const double dq = squared_distance(o, points[q]), dl = squared_distance(o, points[knn[owner][m - 1]]);
+  if (q == last) return outward_key(f.circle, o, points[q]) < 0.0 ? 0 : 1;
+  const double dq = squared_distance(o, points[q]), dl = squared_distance(o, points[last]);
   // Clear cases by distance; a near-tie (where K(p)'s order also depends on the tie rule and on
   // how the tree rounded) is settled by searching the lists.
   if (dq < dl * (1.0 - 1e-9)) return outward_key(f.circle, o, points[q]) < 0.0 ? 0 : 1;

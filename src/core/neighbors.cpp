@@ -49,12 +49,14 @@ std::vector<std::uint32_t> NeighborIndex::nearest(Point query, std::size_t k) co
   // Ask for one more than needed: if the extra one is strictly farther than the k-th, the k
   // nearest are unambiguous; otherwise collect the whole tie shell by a radius search.
   const std::size_t m = std::min(k + 1, n);
-  std::vector<std::uint32_t> idx(m);
-  std::vector<double> d2(m);
+  // Scratch reused across calls (one set per thread): this runs once per sample and growth.
+  thread_local std::vector<std::uint32_t> idx;
+  thread_local std::vector<double> d2;
+  thread_local std::vector<std::pair<double, std::uint32_t>> cand;
+  idx.resize(m);
+  d2.resize(m);
   const std::size_t found = impl_->tree.knnSearch(q, m, idx.data(), d2.data());
-  idx.resize(found);
-  d2.resize(found);
-  std::vector<std::pair<double, std::uint32_t>> cand(found);
+  cand.resize(found);
   for (std::size_t i = 0; i < found; ++i) cand[i] = {d2[i], key(idx[i])};
   std::sort(cand.begin(), cand.end());
   if (found > k && cand[k].first == cand[k - 1].first) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numeric>
 #include <string>
 
@@ -39,19 +40,31 @@ WorkSet make_work_set(std::span<const Point> input) {
     exponent += 1;  // diagonal / 2^exponent in [0.5, 1)
   }
   w.exponent = exponent;
-  // Exact duplicates: sort indices by coordinates; each run maps to its smallest index.
-  std::vector<std::uint32_t> order(n);
-  std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-    if (input[a].x != input[b].x) return input[a].x < input[b].x;
-    if (input[a].y != input[b].y) return input[a].y < input[b].y;
-    return a < b;
-  });
+  // Exact duplicates: a hash table of the distinct points seen so far, filled in index order, so
+  // each point maps to the smallest index holding the same coordinates (O(n); a sort by
+  // coordinates was a third of the set-up time at 10^6 points). +0.0 makes -0.0 hash like 0.0,
+  // as they compare equal.
+  auto bits = [](double v) {
+    v += 0.0;
+    std::uint64_t b;
+    std::memcpy(&b, &v, sizeof b);
+    return b;
+  };
+  auto hash = [&](Point q) {
+    std::uint64_t h = bits(q.x) * 0x9E3779B97F4A7C15ull ^ (bits(q.y) + 0x632BE59BD9B4E019ull);
+    h ^= h >> 31;
+    h *= 0xBF58476D1CE4E5B9ull;
+    return h ^ (h >> 29);
+  };
+  std::size_t slots = 16;
+  while (slots < 2 * static_cast<std::size_t>(n)) slots *= 2;
+  std::vector<std::uint32_t> table(slots, Sample::none);
   std::vector<std::uint32_t> representative(n);
-  for (std::uint32_t j = 0; j < n; ++j) {
-    const std::uint32_t i = order[j];
-    representative[i] =
-        (j > 0 && input[order[j - 1]] == input[i]) ? representative[order[j - 1]] : i;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    std::size_t at = hash(input[i]) & (slots - 1);
+    while (table[at] != Sample::none && !(input[table[at]] == input[i])) at = (at + 1) & (slots - 1);
+    if (table[at] == Sample::none) table[at] = i;
+    representative[i] = table[at];
   }
   // Distinct samples keep input order, so the index-order-dependent rules see the caller's order.
   for (std::uint32_t i = 0; i < n; ++i) {

@@ -1,0 +1,50 @@
+// The work set (exact duplicates folded onto their smallest index) and the spatial numbering's
+// tie order, against brute-force oracles.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "core/spatial_order.h"
+#include "core/work_set.h"
+
+using namespace fitconnect;
+using namespace fitconnect::detail;
+
+TEST(WorkSet, DuplicatesGoToTheSmallestIndexAsABruteForceSearchSays) {
+  std::mt19937_64 rng(7);
+  std::uniform_int_distribution<int> coord(-20, 20);
+  std::vector<Point> pts;
+  for (int i = 0; i < 3000; ++i) pts.push_back({coord(rng) * 0.5, coord(rng) * 0.25});  // many repeats
+  pts.push_back({-0.0, 0.0});  // -0.0 == 0.0: the same point as (0, 0) and (0, -0)
+  pts.push_back({0.0, -0.0});
+  const WorkSet w = make_work_set(pts);
+  std::size_t distinct = 0;
+  for (std::uint32_t i = 0; i < pts.size(); ++i) {
+    std::uint32_t first = i;
+    for (std::uint32_t j = 0; j < i; ++j)
+      if (pts[j] == pts[i]) {
+        first = j;
+        break;
+      }
+    if (first == i) ++distinct;
+    ASSERT_EQ(w.original[w.unique_of[i]], first) << "point " << i;
+  }
+  EXPECT_EQ(w.points.size(), distinct);
+  // Distinct samples keep the input order.
+  for (std::size_t u = 1; u < w.original.size(); ++u) EXPECT_LT(w.original[u - 1], w.original[u]);
+}
+
+TEST(SpatialOrder, EqualCellsKeepIndexOrderOnLargeInputs) {
+  // Two tight clusters, interleaved in the input: within a cluster every key is equal, so the
+  // numbering must list each cluster's samples by index (the sort is stable, as std::sort on
+  // (key, index) pairs would be); large enough for the radix sort.
+  std::vector<Point> pts;
+  for (int i = 0; i < 6000; ++i) pts.push_back(i % 2 ? Point{1.0, 1.0} : Point{-1.0, -1.0});
+  const SpatialOrder order = make_spatial_order(pts);
+  std::vector<std::uint32_t> expected;
+  for (std::uint32_t i = 0; i < 6000; i += 2) expected.push_back(i);  // (-1, -1): the smaller key
+  for (std::uint32_t i = 1; i < 6000; i += 2) expected.push_back(i);
+  EXPECT_EQ(order.rank, expected);
+  const SpatialOrder same = make_spatial_order(std::vector<Point>(5000, Point{3, 4}));
+  for (std::uint32_t i = 0; i < 5000; ++i) ASSERT_EQ(same.rank[i], i);
+}
