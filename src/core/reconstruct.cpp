@@ -68,17 +68,32 @@ Connection run_fitconnect(const NeighborIndex& index, const SpatialOrder& order,
   stats.fits = st.counters.fits;
   stats.operations = st.counters.operations;
   stats.pass_cap_hit = st.pending->cap_hit();
-  // Back to the work set's numbering.
+  // Back to the work set's numbering. The neighbour lists and R(q) are done with: free them
+  // first, and permute the fits in place, so that the peak memory holds one set of fits (at
+  // 10^6 samples each megabyte first touched costs milliseconds, docs/performance.md).
+  std::vector<GrowingNeighbors>().swap(st.knn);
+  st.referrers = ReferrerLists(0);
   out.links = links_to_work(st.links, order);
   out.state.resize(n);
-  out.fit.resize(n);
   for (std::uint32_t i = 0; i < n; ++i) {
-    const std::uint32_t w = order.rank[i];
-    out.state[w] = st.state[i];
-    out.fit[w] = std::move(st.fit[i]);
-    for (auto& list : out.fit[w].side)
+    out.state[order.rank[i]] = st.state[i];
+    for (auto& list : st.fit[i].side)
       for (std::uint32_t& x : list) x = order.rank[x];
   }
+  // fit[rank[i]] = old fit[i], by following the permutation's cycles.
+  std::vector<bool> placed(n, false);
+  for (std::uint32_t start = 0; start < n; ++start) {
+    if (placed[start]) continue;
+    PointFit carried = std::move(st.fit[start]);
+    std::uint32_t from = start;
+    while (!placed[from]) {
+      placed[from] = true;
+      const std::uint32_t to = order.rank[from];
+      std::swap(carried, st.fit[to]);
+      from = to;
+    }
+  }
+  out.fit = std::move(st.fit);
   return out;
 }
 
