@@ -20,29 +20,6 @@ std::uint64_t spread_bits(std::uint32_t v) {
   return x;
 }
 
-using Keyed = std::pair<std::uint64_t, std::uint32_t>;
-
-/// Sorts by key, equal keys in their current order (here: by index), exactly as std::sort on the
-/// pairs would: a stable LSD radix sort, 16 bits per pass (the keys use 62 bits), in O(n) where
-/// the comparison sort spent most of its time on mispredicted branches.
-void sort_by_key(std::vector<Keyed>& v) {
-  if (v.size() < 4096) {
-    std::sort(v.begin(), v.end());
-    return;
-  }
-  std::vector<Keyed> tmp(v.size());
-  std::vector<std::size_t> count(65536);
-  for (int shift = 0; shift < 64; shift += 16) {
-    std::fill(count.begin(), count.end(), 0);
-    for (const Keyed& e : v) ++count[(e.first >> shift) & 0xFFFF];
-    if (count[v.front().first >> shift & 0xFFFF] == v.size()) continue;  // one bucket: no-op pass
-    std::size_t sum = 0;
-    for (std::size_t& c : count) sum += std::exchange(c, sum);
-    for (const Keyed& e : v) tmp[count[(e.first >> shift) & 0xFFFF]++] = e;
-    v.swap(tmp);
-  }
-}
-
 }  // namespace
 
 SpatialOrder make_spatial_order(std::span<const Point> points) {
@@ -63,7 +40,7 @@ SpatialOrder make_spatial_order(std::span<const Point> points) {
     const std::uint32_t cx = cell(points[i].x, box.x0), cy = cell(points[i].y, box.y0);
     keyed[i] = {spread_bits(cx) | (spread_bits(cy) << 1), i};
   }
-  sort_by_key(keyed);
+  std::sort(keyed.begin(), keyed.end());
   for (std::uint32_t j = 0; j < n; ++j) {
     order.rank[j] = keyed[j].second;
     order.unrank[keyed[j].second] = j;
