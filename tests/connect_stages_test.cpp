@@ -21,6 +21,11 @@ using namespace fitconnect::detail;
 
 namespace {
 
+/// Side list s of a fit, as a vector (to compare and print).
+std::vector<std::uint32_t> list(const PointFit& f, std::size_t s) {
+  return {f.side[s].begin(), f.side[s].end()};
+}
+
 std::vector<std::uint32_t> all_but(std::uint32_t p, std::size_t n) {
   std::vector<std::uint32_t> v;
   for (std::uint32_t i = 0; i < n; ++i)
@@ -35,8 +40,8 @@ TEST(FitState, SideListsRunOutwardFromPAlongTheArc) {
     pts.push_back({std::cos(a * std::numbers::pi / 180), std::sin(a * std::numbers::pi / 180)});
   const PointFit f = make_fit(pts, 0, all_but(0, pts.size()));
   ASSERT_TRUE(f.circle.valid);
-  EXPECT_EQ(f.side[0], (std::vector<std::uint32_t>{1, 3, 5}));  // -10, -20, -30
-  EXPECT_EQ(f.side[1], (std::vector<std::uint32_t>{2, 4}));     // 10, 20
+  EXPECT_EQ(list(f, 0), (std::vector<std::uint32_t>{1, 3, 5}));  // -10, -20, -30
+  EXPECT_EQ(list(f, 1), (std::vector<std::uint32_t>{2, 4}));     // 10, 20
   EXPECT_TRUE(f.conforming);
   EXPECT_EQ(f.side_of(3), 0);
   EXPECT_EQ(f.side_of(4), 1);
@@ -75,8 +80,8 @@ TEST(FitState, SideOrderMatchesAStableSortByAngleAndLazyOrderingAgrees) {
     std::vector<std::uint32_t> l0, l1;
     for (std::size_t j = self; j-- > 0;) l0.push_back(knn[oracle[j].second - 1]);
     for (std::size_t j = self + 1; j < oracle.size(); ++j) l1.push_back(knn[oracle[j].second - 1]);
-    ASSERT_EQ(eager.side[0], l0) << "trial " << trial;
-    ASSERT_EQ(eager.side[1], l1) << "trial " << trial;
+    ASSERT_EQ(list(eager, 0), l0) << "trial " << trial;
+    ASSERT_EQ(list(eager, 1), l1) << "trial " << trial;
 
     PointFit lazy = make_fit(pts, 0, knn, SideOrder::if_conforming);
     ASSERT_EQ(lazy.conforming, eager.conforming) << "trial " << trial;
@@ -85,7 +90,7 @@ TEST(FitState, SideOrderMatchesAStableSortByAngleAndLazyOrderingAgrees) {
       // first_outward on the unordered lists picks what a scan of the ordered ones finds.
       for (std::uint32_t mod : {2u, 3u, 5u}) {
         auto pred = [&](std::uint32_t q) { return q % mod == 1; };
-        const auto& ordered = eager.side[static_cast<std::size_t>(s)];
+        const auto ordered = eager.side[static_cast<std::size_t>(s)];
         const auto it = std::find_if(ordered.begin(), ordered.end(), pred);
         const std::uint32_t expected = it == ordered.end() ? kNone : *it;
         EXPECT_EQ(first_outward(lazy, pts, 0, s, pred), expected) << "trial " << trial;
@@ -93,8 +98,8 @@ TEST(FitState, SideOrderMatchesAStableSortByAngleAndLazyOrderingAgrees) {
     }
     order_sides(lazy, pts, 0);
     EXPECT_TRUE(lazy.ordered);
-    EXPECT_EQ(lazy.side[0], eager.side[0]) << "trial " << trial;
-    EXPECT_EQ(lazy.side[1], eager.side[1]) << "trial " << trial;
+    EXPECT_EQ(list(lazy, 0), list(eager, 0)) << "trial " << trial;
+    EXPECT_EQ(list(lazy, 1), list(eager, 1)) << "trial " << trial;
   }
 }
 

@@ -45,7 +45,9 @@ LoopResult run_identity(const std::vector<Point>& pts) {
   ConnectState st(index, make_schedule(Schedule::reference, pts.size(), 99999));
   run_visit_loop(st, {});
   LoopResult r{st.links, st.state, {}, st.counters, st.pending->passes()};
-  for (const PointFit& f : st.fit) r.sides.push_back(f.side);
+  for (const PointFit& f : st.fit)
+    r.sides.push_back({std::vector<std::uint32_t>(f.side[0].begin(), f.side[0].end()),
+                       std::vector<std::uint32_t>(f.side[1].begin(), f.side[1].end())});
   return r;
 }
 
@@ -61,7 +63,8 @@ LoopResult run_permuted(const std::vector<Point>& pts) {
   for (std::uint32_t i = 0; i < pts.size(); ++i) {
     r.state[order.rank[i]] = st.state[i];
     for (int s = 0; s < 2; ++s)
-      for (std::uint32_t x : st.fit[i].side[s]) r.sides[order.rank[i]][s].push_back(order.rank[x]);
+      for (std::uint32_t x : st.fit[i].side[static_cast<std::size_t>(s)])
+        r.sides[order.rank[i]][s].push_back(order.rank[x]);
   }
   return r;
 }

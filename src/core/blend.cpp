@@ -62,7 +62,7 @@ std::vector<Point> blend_positions(std::span<const Point> pts, const std::vector
       const double scale = gi.is_line ? std::max(hi - lo, 1e-300) : 1.0;
       std::size_t slot = offset[i];
       for (int s = 0; s < 2; ++s) {
-        for (std::uint32_t k : fi.side[s]) {
+        for (std::uint32_t k : fi.side[static_cast<std::size_t>(s)]) {
           const std::size_t at = slot++;
           if (frozen[k] || !fit[k].exists()) continue;
           const Point nk = own_normal(pts, fit[k], k);
@@ -107,7 +107,7 @@ std::vector<Point> blend_positions(std::span<const Point> pts, const std::vector
     std::size_t at = offset[i];
     if (at == offset[i + 1]) continue;
     for (int s = 0; s < 2; ++s)
-      for (std::uint32_t k : fit[i].side[s]) {
+      for (std::uint32_t k : fit[i].side[static_cast<std::size_t>(s)]) {
         if (has[at]) {
           sum[k] = sum[k] + contribution[at];
           weight[k] += 1.0;

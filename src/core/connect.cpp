@@ -35,7 +35,7 @@ void lost_link(ConnectState& st, std::uint32_t x) {
 
 /// F1: the farthest neighbour on side i that has p in its own fit and its slot facing p free.
 std::uint32_t farthest_consistent_neighbour(const ConnectState& st, std::uint32_t p, int i) {
-  const auto& list = st.fit[p].side[i];
+  const auto list = st.fit[p].side[i];
   for (std::size_t j = list.size(); j-- > 0;) {
     const std::uint32_t q = list[j];
     const State s = st.state[q];
@@ -52,7 +52,8 @@ std::uint32_t farthest_consistent_neighbour(const ConnectState& st, std::uint32_
 
 /// Purge(x, s) (F6): cut every fixed curve point in L_s(x) that is not on x's own chain.
 void purge(ConnectState& st, std::uint32_t x, int s) {
-  const std::vector<std::uint32_t> list = st.fit[x].side[s];
+  const auto sides = st.fit[x].side[s];
+  const std::vector<std::uint32_t> list(sides.begin(), sides.end());
   // Collect first: unlinking changes the links the walk follows (and the marks are scratch).
   const std::uint32_t walked = mark_chain(st, x, s, list);
   std::vector<std::uint32_t> foreign;
@@ -104,8 +105,8 @@ void update_links(ConnectState& st, std::uint32_t p) {
     const int jq = st.side_in(q, p);
     if (rq < 0 || jq < 0) continue;
     const int rp = st.fit[q].rank_in(jq, p);
-    const auto& a_list = st.fit[p].side[i];
-    const auto& b_list = st.fit[q].side[jq];
+    const auto a_list = st.fit[p].side[i];
+    const auto b_list = st.fit[q].side[jq];
     std::vector<std::uint32_t> redundant;
     for (int a = 0; a < rq; ++a) {
       const std::uint32_t x = a_list[a];
@@ -173,10 +174,9 @@ void remove_if_inside_edge(ConnectState& st, std::uint32_t p) {
 bool bypassed_by_curve(const ConnectState& st, std::uint32_t p) {
   const PointFit& f = st.fit[p];
   // Only once everything around p is settled: then no neighbour can change p's outcome later.
-  for (const auto& list : f.side)
-    for (std::uint32_t q : list)
-      if (st.state[q] != State::curve && st.state[q] != State::corner && st.state[q] != State::removed)
-        return false;
+  for (std::uint32_t q : f.side.all())
+    if (st.state[q] != State::curve && st.state[q] != State::corner && st.state[q] != State::removed)
+      return false;
   for (std::uint32_t a : f.side[0]) {
     if (st.state[a] != State::curve) continue;
     for (std::uint32_t first : st.links[a]) {
@@ -212,11 +212,10 @@ bool locally_exhausted(const ConnectState& st, std::uint32_t p) {
   const PointFit& f = st.fit[p];
   if (!f.exists()) return false;
   std::size_t feature = 0;
-  for (const auto& list : f.side)
-    for (std::uint32_t q : list) {
-      if (is_pending(st.state[q])) return false;
-      if (st.state[q] != State::removed) feature = std::max(feature, st.fit[q].size());
-    }
+  for (std::uint32_t q : f.side.all()) {
+    if (is_pending(st.state[q])) return false;
+    if (st.state[q] != State::removed) feature = std::max(feature, st.fit[q].size());
+  }
   // Among removed points only there is no feature to measure against: keep growing.
   return feature > 0 && st.knn[p].size() >= kGrowthFactor * feature + kGrowthSlack;
 }
@@ -319,7 +318,7 @@ namespace {
 /// The walk of §4.4; calls visit(x) for each point walked.
 template <class Visit>
 void walk_chain(const ConnectState& st, std::uint32_t p, int i,
-                const std::vector<std::uint32_t>& side_list, Visit&& on_point) {
+                std::span<const std::uint32_t> side_list, Visit&& on_point) {
   const std::uint32_t in_side = st.side_marks.fresh();
   for (std::uint32_t x : side_list) st.side_marks.stamp[x] = in_side;
   std::uint32_t prev = p, cur = st.links[p][i];
@@ -336,14 +335,14 @@ void walk_chain(const ConnectState& st, std::uint32_t p, int i,
 }  // namespace
 
 std::vector<std::uint32_t> chain(const ConnectState& st, std::uint32_t p, int i,
-                                 const std::vector<std::uint32_t>& side_list) {
+                                 std::span<const std::uint32_t> side_list) {
   std::vector<std::uint32_t> out;
   walk_chain(st, p, i, side_list, [&](std::uint32_t x) { out.push_back(x); });
   return out;
 }
 
 std::uint32_t mark_chain(const ConnectState& st, std::uint32_t p, int i,
-                         const std::vector<std::uint32_t>& side_list) {
+                         std::span<const std::uint32_t> side_list) {
   const std::uint32_t tag = st.chain_marks.fresh();
   walk_chain(st, p, i, side_list, [&](std::uint32_t x) { st.chain_marks.stamp[x] = tag; });
   return tag;
@@ -360,7 +359,7 @@ bool is_consistent(const ConnectState& st, std::uint32_t n) {
     const std::uint32_t t = st.links[n][i];
     if (t == kNone || st.state[t] == State::corner) continue;
     if (st.side_in(n, t) != i) return false;  // rule 2: slot/side correspondence
-    const auto& list = st.fit[n].side[i];
+    const auto list = st.fit[n].side[i];
     const std::uint32_t walked = mark_chain(st, n, i, list);
     for (std::uint32_t x : list)  // rule 3: every fixed point on this side is on n's chain
       if (is_on_curve(st.state[x]) && !st.chain_marks.has(x, walked)) return false;
@@ -446,15 +445,13 @@ void prefetch_neighbourhood(const ConnectState& st, std::uint32_t q) {
     st.referrers.prefetch(cached[j]);
   }
   if (m > 16) __builtin_prefetch(cached.data() + m - 1);
-  for (const auto& list : st.fit[q].side)
-    if (!list.empty()) __builtin_prefetch(list.data());
+  if (!st.fit[q].side.all().empty()) __builtin_prefetch(st.fit[q].side.all().data());
 }
 void prefetch_neighbour_fits(const ConnectState& st, std::uint32_t q) {
   const auto cached = st.knn[q].cached();
   const std::size_t m = std::min<std::size_t>(cached.size(), st.knn[q].size() + 1);
   for (std::size_t j = 0; j < m && j < 16; ++j)
-    for (const auto& list : st.fit[cached[j]].side)
-      if (!list.empty()) __builtin_prefetch(list.data());
+    if (!st.fit[cached[j]].side.all().empty()) __builtin_prefetch(st.fit[cached[j]].side.all().data());
 }
 
 }  // namespace

@@ -196,12 +196,12 @@ void unlink_all(ConnectState& st, std::uint32_t p);
 /// Chain(p, i) (§4.4): walk from p through T_i(p) along the curve while inside L_i(p).
 /// `side_list` is the side list to stay in (normally L_i(p)). Returns the points visited.
 std::vector<std::uint32_t> chain(const ConnectState& st, std::uint32_t p, int i,
-                                 const std::vector<std::uint32_t>& side_list);
+                                 std::span<const std::uint32_t> side_list);
 
 /// Chain(p, i) as a set: marks the walked points in st.chain_marks and returns their tag (O(k),
 /// where the vector form with list searches was O(k^2)). Valid until the next walk.
 std::uint32_t mark_chain(const ConnectState& st, std::uint32_t p, int i,
-                         const std::vector<std::uint32_t>& side_list);
+                         std::span<const std::uint32_t> side_list);
 
 /// True for CURVE, TERMINUS and CORNER: points fixed on a curve.
 inline bool is_on_curve(State s) {

@@ -42,7 +42,7 @@ bool terminus_by_inconsistency(ConnectState& st, std::uint32_t p, std::uint32_t 
   const int s = st.side_in(p, partner);
   const int slot = st.slot_of(p, partner);
   if (s < 0 || slot < 0 || !st.fit[p].side[1 - s].empty()) return false;
-  const auto& list = st.fit[p].side[s];
+  const auto list = st.fit[p].side[s];
   const std::uint32_t walked = mark_chain(st, p, slot, list);
   const bool foreign = std::any_of(list.begin(), list.end(), [&](std::uint32_t x) {
     return is_on_curve(st.state[x]) && !st.chain_marks.has(x, walked);
@@ -144,11 +144,10 @@ bool try_sharp_corner(ConnectState& st, std::uint32_t p) {
   thread_local std::vector<std::uint32_t> starts;
   starts.clear();
   const std::uint32_t in_d_tag = st.side_marks.fresh();
-  for (const auto& list : f.side)
-    for (std::uint32_t q : list) {
-      st.side_marks.stamp[q] = in_d_tag;
-      if (st.state[q] == State::curve) starts.push_back(q);
-    }
+  for (std::uint32_t q : f.side.all()) {
+    st.side_marks.stamp[q] = in_d_tag;
+    if (st.state[q] == State::curve) starts.push_back(q);
+  }
   // Two open runs need two CURVE points in D: most non-conforming visits stop here.
   if (starts.size() < 2) return false;
   auto in_d = [&](std::uint32_t x) { return x != kNone && st.side_marks.has(x, in_d_tag); };
@@ -205,9 +204,7 @@ bool try_sharp_corner(ConnectState& st, std::uint32_t p) {
   }
   if (open_runs.size() != 2) return false;  // more would be a T-junction (unsupported)
   if (open_runs[1].first < open_runs[0].first) std::swap(open_runs[0], open_runs[1]);
-  std::vector<std::uint32_t> d;
-  d.insert(d.end(), f.side[0].begin(), f.side[0].end());
-  d.insert(d.end(), f.side[1].begin(), f.side[1].end());
+  const auto d = f.side.all();
 
   // 3. Angle test: where each run leaves the neighbourhood disc, seen from p, <= 60 degrees.
   double rho = 0.0;  // the disc's radius (computed only now: most visits never get here)
@@ -232,7 +229,7 @@ bool try_sharp_corner(ConnectState& st, std::uint32_t p) {
     const State s = st.state[x];
     return s == State::conforming || s == State::curve || s == State::terminus;
   };
-  std::vector<std::uint32_t> ends = d;
+  std::vector<std::uint32_t> ends(d.begin(), d.end());
   ends.push_back(p);
   for (const Run& run : open_runs) {
     const std::uint32_t fr = run.points.front();

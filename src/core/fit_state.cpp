@@ -11,14 +11,29 @@
 
 namespace fitconnect::detail {
 
+SideLists::SideLists(std::span<const std::uint32_t> l0, std::span<const std::uint32_t> l1)
+    : n0_(static_cast<std::uint32_t>(l0.size())), n1_(static_cast<std::uint32_t>(l1.size())) {
+  if (l0.empty() && l1.empty()) return;
+  data_ = std::make_unique_for_overwrite<std::uint32_t[]>(l0.size() + l1.size());
+  std::copy(l0.begin(), l0.end(), data_.get());
+  std::copy(l1.begin(), l1.end(), data_.get() + l0.size());
+}
+
+SideLists::SideLists(const SideLists& other) : SideLists(other[0], other[1]) {}
+
+SideLists& SideLists::operator=(const SideLists& other) {
+  if (this != &other) *this = SideLists(other);
+  return *this;
+}
+
 int PointFit::side_of(std::uint32_t q) const {
-  for (int s = 0; s < 2; ++s)
-    if (std::find(side[s].begin(), side[s].end(), q) != side[s].end()) return s;
+  for (std::size_t s = 0; s < 2; ++s)
+    if (std::find(side[s].begin(), side[s].end(), q) != side[s].end()) return static_cast<int>(s);
   return -1;
 }
 
 int PointFit::rank_in(int s, std::uint32_t q) const {
-  const auto& list = side[static_cast<std::size_t>(s)];
+  const auto list = side[static_cast<std::size_t>(s)];
   const auto it = std::find(list.begin(), list.end(), q);
   return it == list.end() ? -1 : static_cast<int>(it - list.begin());
 }
@@ -94,9 +109,8 @@ bool conforming_with_ends(const PointFit& fit, std::span<const Point> points, st
   const double tiny = 1e-12 * c.radius;
   if (closer_than(points[p], c.center, tiny)) return false;
   if (!neighbours_checked)
-    for (int s = 0; s < 2; ++s)
-      for (std::uint32_t q : fit.side[static_cast<std::size_t>(s)])
-        if (closer_than(points[q], c.center, tiny)) return false;
+    for (std::uint32_t q : fit.side.all())
+      if (closer_than(points[q], c.center, tiny)) return false;
   const Point ph = c.project(points[p]), h0 = c.project(points[t0]), h1 = c.project(points[t1]);
   const double d = squared_distance(h0, h1);
   return d > squared_distance(ph, h0) && d > squared_distance(ph, h1);
@@ -104,7 +118,7 @@ bool conforming_with_ends(const PointFit& fit, std::span<const Point> points, st
 
 /// Rewrites `list` (currently in kNN order) in the outward order given by `keyed`'s sort.
 template <class Less>
-void sort_list(std::vector<std::uint32_t>& list, std::span<Keyed> keyed, Less less) {
+void sort_list(std::span<std::uint32_t> list, std::span<Keyed> keyed, Less less) {
   sort_nearly_sorted(keyed, less);
   thread_local std::vector<std::uint32_t> copy;
   copy.assign(list.begin(), list.end());
@@ -162,8 +176,7 @@ PointFit make_fit(std::span<const Point> points, std::uint32_t p,
       ids[1][count1++] = neighbours[j];
     }
   }
-  fit.side[0].assign(ids[0].begin(), ids[0].begin() + count0);
-  fit.side[1].assign(ids[1].begin(), ids[1].begin() + count1);
+  fit.side = SideLists({ids[0].data(), count0}, {ids[1].data(), count1});
   if (!fit.side[0].empty() && !fit.side[1].empty()) {
     const std::uint32_t t0 = fit.side[0][far0], t1 = fit.side[1][far1];
     if (c.is_line) {
@@ -192,7 +205,7 @@ void order_sides(PointFit& fit, std::span<const Point> points, std::uint32_t p) 
   // The lists are in kNN order, so list position breaks ties exactly as the kNN rank does.
   thread_local std::vector<Keyed> keyed;
   for (int s = 0; s < 2; ++s) {
-    auto& list = fit.side[static_cast<std::size_t>(s)];
+    const auto list = fit.side[static_cast<std::size_t>(s)];
     keyed.clear();
     for (std::uint32_t j = 0; j < list.size(); ++j)
       keyed.emplace_back(order_key(fit.circle, points[p], points[list[j]]), j);

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -11,12 +12,41 @@
 
 namespace fitconnect::detail {
 
+/// L0 and L1 in one buffer, L0 first: one allocation per fit instead of two (a fit is stored for
+/// every sample, and one is made per visit). side[s] is a view of list s; all() both, L0 first.
+class SideLists {
+ public:
+  SideLists() = default;
+  SideLists(std::span<const std::uint32_t> l0, std::span<const std::uint32_t> l1);
+  SideLists(const SideLists& other);
+  SideLists& operator=(const SideLists& other);
+  SideLists(SideLists&&) noexcept = default;
+  SideLists& operator=(SideLists&&) noexcept = default;
+
+  [[nodiscard]] std::span<std::uint32_t> operator[](std::size_t s) {
+    return s == 0 ? std::span<std::uint32_t>(data_.get(), n0_)
+                  : std::span<std::uint32_t>(data_.get() + n0_, n1_);
+  }
+  [[nodiscard]] std::span<const std::uint32_t> operator[](std::size_t s) const {
+    return s == 0 ? std::span<const std::uint32_t>(data_.get(), n0_)
+                  : std::span<const std::uint32_t>(data_.get() + n0_, n1_);
+  }
+  [[nodiscard]] std::span<std::uint32_t> all() { return {data_.get(), std::size_t{n0_} + n1_}; }
+  [[nodiscard]] std::span<const std::uint32_t> all() const {
+    return {data_.get(), std::size_t{n0_} + n1_};
+  }
+
+ private:
+  std::unique_ptr<std::uint32_t[]> data_;
+  std::uint32_t n0_ = 0, n1_ = 0;
+};
+
 /// The fitted neighbourhood of a sample p.
 struct PointFit {
   CircleFit circle;
   /// L0 (angles below 0, running from p towards -pi) and L1 (angles >= 0, from p towards +pi):
   /// the fitted neighbours (p excluded), each list ordered outward from p along the arc (§4.2).
-  std::array<std::vector<std::uint32_t>, 2> side;
+  SideLists side;
   bool conforming = false;  ///< Condition 3 holds (§4.3)
   /// The side lists are in outward order. A non-conforming fit made with SideOrder::if_conforming
   /// has them in kNN order (same members) until order_sides(): most such fits are rejected at once.
@@ -52,7 +82,7 @@ double outward_key(const CircleFit& circle, Point p, Point q);
 template <class Pred>
 std::uint32_t first_outward(const PointFit& fit, std::span<const Point> points, std::uint32_t p,
                             int s, Pred pred) {
-  const auto& list = fit.side[static_cast<std::size_t>(s)];
+  const auto list = fit.side[static_cast<std::size_t>(s)];
   constexpr auto none = static_cast<std::uint32_t>(-1);
   if (fit.ordered) {
     for (std::uint32_t q : list)

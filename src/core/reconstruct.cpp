@@ -77,8 +77,7 @@ Connection run_fitconnect(const NeighborIndex& index, const SpatialOrder& order,
   out.state.resize(n);
   for (std::uint32_t i = 0; i < n; ++i) {
     out.state[order.rank[i]] = st.state[i];
-    for (auto& list : st.fit[i].side)
-      for (std::uint32_t& x : list) x = order.rank[x];
+    for (std::uint32_t& x : st.fit[i].side.all()) x = order.rank[x];
   }
   // fit[rank[i]] = old fit[i], by following the permutation's cycles.
   std::vector<bool> placed(n, false);
@@ -118,8 +117,7 @@ void fill_sample_fit(Sample& s, const PointFit& f, std::uint32_t u, const WorkSe
     sum += r * r;
   };
   add(u);
-  for (const auto& list : f.side)
-    for (std::uint32_t q : list) add(q);
+  for (std::uint32_t q : f.side.all()) add(q);
   res.rms = std::sqrt(sum / static_cast<double>(f.size()));
   s.has_fit = true;
   s.fit_is_line = c.is_line;
