@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <string>
 #include <utility>
@@ -220,6 +221,23 @@ TEST(GrowingNeighbors, LargerSets) {
   check_growing(random_points(1000, 10), 97, "1000 random");
   check_growing(grid(30, 30), 61, "30x30 grid");
   check_growing(with_duplicates(150, 4, 12), 41, "duplicates x4");
+}
+
+TEST(NeighborIndex, RadiusHintNeverChangesTheList) {
+  // The hint only picks where the radius searches start: far too small, about right, far too
+  // large, zero and not finite all give the oracle's list (large k, so the radius path runs).
+  const auto pts = random_points(3000, 21);
+  const NeighborIndex index(pts);
+  for (std::uint32_t self : {0u, 17u, 1234u, 2999u})
+    for (std::size_t k : {65u, 200u, 1500u, 2999u}) {
+      const auto all = oracle(pts, pts[self], self);
+      const std::vector<std::uint32_t> expected(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(k));
+      const double right = sq_dist(pts[self], pts[expected.back()]);
+      for (double hint : {0.0, 1e-300, right * 1e-6, right, right * 1.5, right * 1e6, 1e300,
+                          std::numeric_limits<double>::infinity()})
+        ASSERT_EQ(index.nearest_others(self, k, hint), expected)
+            << "self " << self << " k " << k << " hint " << hint;
+    }
 }
 
 }  // namespace

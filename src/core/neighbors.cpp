@@ -2,6 +2,7 @@
 #include "core/neighbors.h"
 
 #include <algorithm>
+#include <cmath>
 #include <nanoflann.hpp>
 #include <utility>
 
@@ -39,13 +40,14 @@ NeighborIndex::~NeighborIndex() = default;
 NeighborIndex::NeighborIndex(NeighborIndex&&) noexcept = default;
 NeighborIndex& NeighborIndex::operator=(NeighborIndex&&) noexcept = default;
 
-std::vector<std::uint32_t> NeighborIndex::nearest(Point query, std::size_t k) const {
+std::vector<std::uint32_t> NeighborIndex::nearest(Point query, std::size_t k,
+                                                  double radius_hint) const {
   const std::size_t n = points_.size();
   k = std::min(k, n);
   std::vector<std::uint32_t> out;
   if (k == 0) return out;
   const double q[2] = {query.x, query.y};
-  if (k > 64) return nearest_by_radius(query, k);
+  if (k > 64) return nearest_by_radius(query, k, radius_hint);
   // Ask for one more than needed: if the extra one is strictly farther than the k-th, the k
   // nearest are unambiguous; otherwise collect the whole tie shell by a radius search.
   const std::size_t m = std::min(k + 1, n);
@@ -81,13 +83,14 @@ std::vector<std::uint32_t> NeighborIndex::nearest(Point query, std::size_t k) co
   return out;
 }
 
-std::vector<std::uint32_t> NeighborIndex::nearest_by_radius(Point query, std::size_t k) const {
+std::vector<std::uint32_t> NeighborIndex::nearest_by_radius(Point query, std::size_t k,
+                                                            double radius_hint) const {
   // nanoflann's k-NN result set inserts by shifting (O(k) per point, O(k^2) per query), so large
   // batches are collected by radius searches of doubling radius instead and sorted once.
   const double q[2] = {query.x, query.y};
   const std::size_t n = points_.size();
-  double radius = 0.0;
-  {
+  double radius = radius_hint / 4.0;  // the loop below widens before each search
+  if (!(radius > 0.0) || !std::isfinite(radius)) {
     // Start from the distance of the 64th neighbour, a cheap k-NN query.
     const std::size_t m = std::min<std::size_t>(64, n);
     std::vector<std::uint32_t> idx(m);
@@ -119,11 +122,12 @@ std::vector<std::uint32_t> NeighborIndex::nearest_by_radius(Point query, std::si
   return out;
 }
 
-std::vector<std::uint32_t> NeighborIndex::nearest_others(std::uint32_t self, std::size_t k) const {
+std::vector<std::uint32_t> NeighborIndex::nearest_others(std::uint32_t self, std::size_t k,
+                                                         double radius_hint) const {
   const std::size_t n = points_.size();
   k = std::min(k, n > 0 ? n - 1 : 0);
   if (k == 0) return {};
-  std::vector<std::uint32_t> out = nearest(points_[self], k + 1);
+  std::vector<std::uint32_t> out = nearest(points_[self], k + 1, radius_hint);
   // If self is not among the k+1 nearest, k+1 duplicates of lower index precede it: drop the last.
   auto it = std::find(out.begin(), out.end(), self);
   if (it != out.end()) out.erase(it);
@@ -136,7 +140,16 @@ void GrowingNeighbors::grow_to(const NeighborIndex& index, std::uint32_t self, s
   if (k > cache_.size()) {
     const std::size_t fetch = std::min(std::max<std::size_t>({k, 2 * cache_.size(), 8}),
                                        index.size() - 1);
-    cache_ = index.nearest_others(self, fetch);
+    // Samples of a curve: the count grows about linearly with the distance, so the distance of
+    // the last cached neighbour scaled by fetch / cached (and 10 %) should hold them all in one
+    // radius search (a guess; too small costs another search, never a wrong list).
+    double hint = 0.0;
+    if (cache_.size() >= 16) {
+      const double ratio = 1.1 * static_cast<double>(fetch) / static_cast<double>(cache_.size());
+      const Point a = index.points()[self], b = index.points()[cache_.back()];
+      hint = ((a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y)) * ratio * ratio;
+    }
+    cache_ = index.nearest_others(self, fetch, hint);
   }
   size_ = std::max(size_, k);
 }

@@ -25,13 +25,17 @@ class NeighborIndex {
   [[nodiscard]] std::size_t size() const { return points_.size(); }
   [[nodiscard]] std::span<const Point> points() const { return points_; }
 
-  /// The min(k, N) samples nearest to `query`, by (squared distance, index).
-  [[nodiscard]] std::vector<std::uint32_t> nearest(Point query, std::size_t k) const;
+  /// The min(k, N) samples nearest to `query`, by (squared distance, index). `radius_hint`, if
+  /// > 0, is a guess at the squared distance that holds a little more than k samples (it only
+  /// saves searches for large k; the result is the same).
+  [[nodiscard]] std::vector<std::uint32_t> nearest(Point query, std::size_t k,
+                                                   double radius_hint = 0.0) const;
   /// The min(k, N - 1) samples nearest to sample `self`, self excluded (duplicates of it included).
-  [[nodiscard]] std::vector<std::uint32_t> nearest_others(std::uint32_t self, std::size_t k) const;
+  [[nodiscard]] std::vector<std::uint32_t> nearest_others(std::uint32_t self, std::size_t k,
+                                                          double radius_hint = 0.0) const;
 
  private:
-  std::vector<std::uint32_t> nearest_by_radius(Point query, std::size_t k) const;
+  std::vector<std::uint32_t> nearest_by_radius(Point query, std::size_t k, double radius_hint) const;
   // The tie-breaking key of sample i, and back.
   [[nodiscard]] std::uint32_t key(std::uint32_t i) const { return rank_.empty() ? i : rank_[i]; }
   [[nodiscard]] std::uint32_t sample(std::uint32_t key) const {
