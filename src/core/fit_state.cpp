@@ -136,8 +136,9 @@ PointFit make_fit(std::span<const Point> points, std::uint32_t p,
   thread_local std::vector<Keyed> below, above;
   thread_local std::vector<std::uint32_t> ids[2];
   local.resize(neighbours.size() + 1);
-  local[0] = points[p];
-  for (std::size_t j = 0; j < neighbours.size(); ++j) local[j + 1] = points[neighbours[j]];
+  Point* const gathered = local.data();  // raw pointers: the loops below are the hottest code
+  gathered[0] = points[p];
+  for (std::size_t j = 0; j < neighbours.size(); ++j) gathered[j + 1] = points[neighbours[j]];
   fit.circle = fit_circle(local);
   if (!fit.circle.valid) return fit;
   const CircleFit& c = fit.circle;
@@ -151,29 +152,34 @@ PointFit make_fit(std::span<const Point> points, std::uint32_t p,
   // Scratch sized once for the worst case and written by index (no growth checks in the loop).
   const std::size_t n = neighbours.size();
   if (below.size() < n) below.resize(n), above.resize(n), ids[0].resize(n), ids[1].resize(n);
+  Keyed* const keyed0 = below.data();
+  Keyed* const keyed1 = above.data();
+  std::uint32_t* const ids0 = ids[0].data();
+  std::uint32_t* const ids1 = ids[1].data();
   std::uint32_t count0 = 0, count1 = 0, far0 = 0, far1 = 0;
+  double far0_key = 0.0, far1_key = 0.0;
   double nearest_to_centre = std::numeric_limits<double>::infinity();
-  const Point pc = local[0] - c.center;
+  const Point pc = gathered[0] - c.center;
   for (std::size_t j = 0; j < n; ++j) {
     double key;
     if (c.is_line) {
-      key = order_key(c, local[0], local[j + 1]);
+      key = order_key(c, gathered[0], gathered[j + 1]);
     } else {
       // order_key(), written out to share q - c with the centre test.
-      const Point b = local[j + 1] - c.center;
+      const Point b = gathered[j + 1] - c.center;
       const double cr = cross(pc, b), dt = dot(pc, b), d = std::abs(cr) + std::abs(dt);
       nearest_to_centre = std::min(nearest_to_centre, squared_norm(b));
       const double u = d == 0.0 ? 0.0 : 1.0 - dt / d;
       key = d == 0.0 ? 0.0 : cr >= 0.0 ? u : -u;
     }
     if (key < 0.0) {
-      if (count0 == 0 || key < below[far0].first) far0 = count0;
-      below[count0] = {key, count0};
-      ids[0][count0++] = neighbours[j];
+      if (count0 == 0 || key < far0_key) far0 = count0, far0_key = key;
+      keyed0[count0] = {key, count0};
+      ids0[count0++] = neighbours[j];
     } else {
-      if (count1 == 0 || key >= above[far1].first) far1 = count1;
-      above[count1] = {key, count1};
-      ids[1][count1++] = neighbours[j];
+      if (count1 == 0 || key >= far1_key) far1 = count1, far1_key = key;
+      keyed1[count1] = {key, count1};
+      ids1[count1++] = neighbours[j];
     }
   }
   fit.side = SideLists({ids[0].data(), count0}, {ids[1].data(), count1});
