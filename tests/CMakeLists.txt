@@ -143,6 +143,9 @@ if(TARGET fitconnect_cli)
     ARGS reconstruct|${D}/small_circle.xy|--max-work|10|-o|${D}/work_limited.json CODE 2
     STDERR "over the work limit of 10 \\(Options::max_operations, --max-work\\)"
     CHECK "absent|${D}/work_limited.json")
+  fitconnect_cli_test(cli_pass_limit
+    ARGS reconstruct|${D}/noisy_circle.xy|--max-passes|1
+    STDOUT "note: stopped at the pass limit \\(1 pass, --max-passes\\): the result is partial")
   fitconnect_cli_test(cli_output_in_missing_folder
     ARGS reconstruct|${D}/small_circle.xy|${HNN}|-o|${D}/no_such_folder/out.json CODE 2
     STDERR "folder '.*no_such_folder' does not exist" CHECK "absent|${D}/no_such_folder")

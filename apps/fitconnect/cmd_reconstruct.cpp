@@ -27,6 +27,7 @@ struct ReconstructArgs {
   bool progress = false;
   std::uint64_t max_points = Options{}.max_points;
   std::uint64_t max_work = 0;
+  std::uint64_t max_passes = Options{}.max_passes;
   unsigned threads = 0;
   std::string render;  // picture of the result (cairo renderer); empty = none
 #if FITCONNECT_CLI_RENDER
@@ -39,7 +40,8 @@ struct ReconstructArgs {
 constexpr std::size_t kListedCurves = 20;
 
 std::string plural(std::size_t n, const char* word) {
-  return std::to_string(n) + " " + word + (n == 1 ? "" : "s");
+  const std::string w(word);
+  return std::to_string(n) + " " + w + (n == 1 ? "" : w.ends_with("s") ? "es" : "s");
 }
 
 void print_summary(std::ostream& out, const Result& r, std::size_t n_points) {
@@ -58,7 +60,10 @@ void print_summary(std::ostream& out, const Result& r, std::size_t n_points) {
   out << "  removed: " << plural(r.removed().size(), "point");
   if (r.stats.duplicates > 0) out << " (" << r.stats.duplicates << " exact duplicates merged)";
   out << '\n';
-  if (r.stats.pass_cap_hit) out << "  note: the visit loop stopped at its pass limit\n";
+  if (r.stats.pass_cap_hit)
+    out << "  note: stopped at the pass limit (" << plural(r.stats.passes, "pass")
+        << ", --max-passes): the result is partial; an open curve of n samples needs about n "
+           "passes\n";
 }
 
 int run(const ReconstructArgs& a) {
@@ -67,6 +72,7 @@ int run(const ReconstructArgs& a) {
   options.denoise = !a.no_denoise;
   options.max_points = a.max_points;
   options.max_operations = a.max_work;
+  options.max_passes = a.max_passes;
   options.threads = a.threads;
   // Progress on standard error (share of samples settled), for long runs: when stderr is a
   // terminal, or forced with --progress. The line is cleared when the run ends.
@@ -168,6 +174,11 @@ Action add_reconstruct_command(CLI::App& app) {
                   "up to more than this many points (the 'operations' count of the stats); 0 = no "
                   "limit (default). Bounds the time on inputs that are not curve samples, such as "
                   "grids or filled areas. Example: --max-work 1000000000");
+  sub->add_option("--max-passes", args->max_passes,
+                  "Stop the visit loop after this many passes and output what is settled (the "
+                  "summary then says so; default 99999, REF's cap). Open curves need about one "
+                  "pass per sample. Example: --max-passes 200000")
+      ->check(CLI::PositiveNumber);
   sub->add_option("--threads", args->threads,
                   "Worker threads for the parallel stages; 0 = all cores (default). The result "
                   "does not depend on it.");

@@ -120,7 +120,12 @@ def _as_points(points: Any, name: str = "points") -> np.ndarray:
 
 
 def reconstruct(
-    points: Any, *, method: str = "fitconnect", denoise: bool = True, max_work: int = 0
+    points: Any,
+    *,
+    method: str = "fitconnect",
+    denoise: bool = True,
+    max_work: int = 0,
+    max_passes: int = 99999,
 ) -> Result:
     """Reconstructs the curves through a set of unordered 2D samples.
 
@@ -135,6 +140,9 @@ def reconstruct(
         max_work: stop with RuntimeError once the fitted neighbourhoods add up to more than this
             many points (``stats["operations"]``); 0 (the default) = no limit. Bounds the time on
             inputs that are not curve samples (grids, filled areas).
+        max_passes: stop the visit loop after this many passes and return what is settled;
+            ``stats["pass_cap_hit"]`` then says so. The default is REF's cap; an open curve of n
+            samples needs about n passes.
 
     Returns:
         A Result: ``curves`` (list of Curve), per-sample arrays (``sample_class``, ``noise``,
@@ -158,7 +166,13 @@ def reconstruct(
         raise TypeError(f"max_work must be an int, got {type(max_work).__name__}")
     if max_work < 0:
         raise ValueError(f"max_work must be >= 0, got {max_work}")
-    return _core.reconstruct(_as_points(points), method, bool(denoise), int(max_work))
+    if isinstance(max_passes, (bool, np.bool_)) or not isinstance(max_passes, (int, np.integer)):
+        raise TypeError(f"max_passes must be an int, got {type(max_passes).__name__}")
+    if max_passes < 1:
+        raise ValueError(f"max_passes must be >= 1, got {max_passes}")
+    return _core.reconstruct(
+        _as_points(points), method, bool(denoise), int(max_work), int(max_passes)
+    )
 
 
 def _as_path(path: Any, name: str = "path") -> str:

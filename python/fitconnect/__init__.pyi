@@ -29,7 +29,12 @@ class SampleClass(enum.IntEnum):
     REMOVED = 3
 
 def reconstruct(
-    points: Any, *, method: str = "fitconnect", denoise: bool = True, max_work: int = 0
+    points: Any,
+    *,
+    method: str = "fitconnect",
+    denoise: bool = True,
+    max_work: int = 0,
+    max_passes: int = 99999,
 ) -> Result:
     """Reconstructs the curves through a set of unordered 2D samples ((N, 2) array-like)."""
 

@@ -75,7 +75,11 @@ class Result:
         """The points the result was computed from, shape (N, 2), read-only."""
 
 def reconstruct(
-    points: npt.NDArray[np.float64], method: str, denoise: bool, max_work: int = 0
+    points: npt.NDArray[np.float64],
+    method: str,
+    denoise: bool,
+    max_work: int = 0,
+    max_passes: int = 99999,
 ) -> Result:
     """Unchecked core call: points must be C-contiguous float64 of shape (N, 2)."""
 

@@ -84,7 +84,7 @@ def test_package_stub_covers_all_exports():
 
 def test_reconstruct_signature_is_keyword_only_after_points():
     sig = inspect.signature(fitconnect.reconstruct)
-    assert list(sig.parameters) == ["points", "method", "denoise", "max_work"]
+    assert list(sig.parameters) == ["points", "method", "denoise", "max_work", "max_passes"]
     assert sig.parameters["method"].kind is inspect.Parameter.KEYWORD_ONLY
     assert sig.parameters["max_work"].kind is inspect.Parameter.KEYWORD_ONLY
     assert sig.parameters["method"].default == "fitconnect"

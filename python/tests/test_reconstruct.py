@@ -289,3 +289,23 @@ def test_max_work_stops_with_a_clear_runtime_error():
         fitconnect.reconstruct(points, max_work=1.5)
     with pytest.raises(ValueError, match="max_work must be >= 0"):
         fitconnect.reconstruct(points, max_work=-1)
+
+
+def test_max_passes_stops_the_loop_and_says_so():
+    rng = np.random.default_rng(3)
+    points = circle(300) + rng.uniform(-0.03, 0.03, size=(300, 2))  # noisy: several passes
+    full = fitconnect.reconstruct(points)
+    passes = full.stats["passes"]
+    assert passes >= 2 and not full.stats["pass_cap_hit"]
+    # Exactly enough passes: the same result, no cap reported.
+    same = fitconnect.reconstruct(points, max_passes=passes)
+    assert not same.stats["pass_cap_hit"]
+    assert [c.indices.tolist() for c in same.curves] == [c.indices.tolist() for c in full.curves]
+    cut = fitconnect.reconstruct(points, max_passes=1)
+    assert cut.stats["pass_cap_hit"] and cut.stats["passes"] == 1
+    for c in cut.curves:  # a partial result is still a valid one: distinct samples per curve
+        assert len(set(c.indices.tolist())) == len(c.indices)
+    with pytest.raises(TypeError, match="max_passes must be an int"):
+        fitconnect.reconstruct(points, max_passes=2.0)
+    with pytest.raises(ValueError, match="max_passes must be >= 1"):
+        fitconnect.reconstruct(points, max_passes=0)
