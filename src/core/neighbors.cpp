@@ -24,11 +24,15 @@ using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<do
                                                  Cloud, 2, std::uint32_t>;
 }  // namespace
 
+// Points per k-d tree leaf: 16 builds 8-26 % and queries 5-7 % faster than nanoflann's usual 10
+// on curve samples in Morton order (10^3-10^6); the lists do not depend on it.
+constexpr std::size_t kLeafSize = 16;
+
 struct NeighborIndex::Impl {
   Cloud cloud;
   Tree tree;
   explicit Impl(std::span<const Point> p)
-      : cloud{p}, tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10)) {
+      : cloud{p}, tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize)) {
     if (!p.empty()) tree.buildIndex();
   }
 };
