@@ -8,6 +8,7 @@ target_sources(fitconnect PRIVATE
   fit_state.cpp
   schedule.cpp
   connect.cpp
+  pass_fits.cpp
   features.cpp
   curves.cpp
   hnn_crust.cpp

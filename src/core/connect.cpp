@@ -1,10 +1,12 @@
 #include "core/connect.h"
 
 #include <algorithm>
+#include <optional>
 #include <string>
 #include <utility>
 
 #include "core/features.h"
+#include "core/pass_fits.h"
 #include "core/geometry.h"
 #include "core/parallel.h"
 #include "fitconnect/errors.h"
@@ -377,17 +379,23 @@ void visit(ConnectState& st, std::uint32_t p) {
   // not copied) for E and J; K(p) is not restored.
   GrowingNeighbors& knn = st.knn[p];
   const std::size_t before = knn.size();
+  const bool grows =
+      old == State::unvisited || (!knn.exhausted(st.index) && !locally_exhausted(st, p));
+  // The fit made ahead for this K(p), if any (withdrawn before K(p) changes; pass_fits.h).
+  std::optional<PointFit> ready;
+  if (st.ahead) ready = st.ahead->claim(p, !grows ? 0 : old == State::unvisited ? 2 : before + 1);
   bool grew = false;
   if (old == State::unvisited) {
     knn.grow_to(st.index, p, 2);
     grew = true;
-  } else if (!knn.exhausted(st.index) && !locally_exhausted(st, p)) {
+  } else if (grows) {
     grew = knn.grow(st.index, p);
   }
   PointFit previous;
   if (grew) {
     for (std::size_t j = before; j < knn.size(); ++j) st.referrers.add(knn[j], p);
-    previous = std::exchange(st.fit[p], make_fit(st.points, p, knn.list(), SideOrder::if_conforming));
+    previous = std::exchange(st.fit[p], ready ? std::move(*ready)
+                                              : make_fit(st.points, p, knn.list(), SideOrder::if_conforming));
     ++st.counters.fits;
     st.changed = true;
     st.set_state(p, st.fit[p].conforming ? State::conforming : State::nonconforming);
@@ -477,6 +485,7 @@ void run_visit_loop(ConnectState& st, const std::function<void(double)>& progres
       }
       pass = st.pending->passes();
       st.changed = false;
+      if (st.ahead) st.ahead->start_pass(st);
       if (progress) progress(1.0 - static_cast<double>(st.pending->pending()) / n);
     }
     visit(st, p);

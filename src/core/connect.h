@@ -143,6 +143,8 @@ class ReferrerLists {
 };
 
 /// Everything the visit loop knows about the samples.
+class PassFits;
+
 struct ConnectState {
   /// `rank`/`unrank`: the permutation that defines index order (spatial_order.h); empty for the
   /// identity. Both must outlive the state, as must the schedule's.
@@ -164,6 +166,7 @@ struct ConnectState {
   mutable SampleMarks chain_marks;  ///< scratch for chain walks (membership in the chain)
 
   std::span<const std::uint32_t> rank;  ///< internal index -> the index whose order counts
+  PassFits* ahead = nullptr;  ///< fits made ahead on a helper thread (pass_fits.h), if any
 
   [[nodiscard]] std::size_t size() const { return state.size(); }
   /// The position of p in index order (ties in the rules go by it).

@@ -141,6 +141,13 @@ std::vector<std::uint32_t> NeighborIndex::nearest_others(std::uint32_t self, std
 
 void GrowingNeighbors::grow_to(const NeighborIndex& index, std::uint32_t self, std::size_t k) {
   k = std::min(k, index.size() > 0 ? index.size() - 1 : 0);
+  ensure_cached(index, self, k);
+  size_ = std::max(size_, k);
+}
+
+void GrowingNeighbors::ensure_cached(const NeighborIndex& index, std::uint32_t self,
+                                     std::size_t k) {
+  k = std::min(k, index.size() > 0 ? index.size() - 1 : 0);
   if (k > cache_.size()) {
     const std::size_t fetch = std::min(std::max<std::size_t>({k, 2 * cache_.size(), 8}),
                                        index.size() - 1);
@@ -155,7 +162,6 @@ void GrowingNeighbors::grow_to(const NeighborIndex& index, std::uint32_t self, s
     }
     cache_ = index.nearest_others(self, fetch, hint);
   }
-  size_ = std::max(size_, k);
 }
 
 void GrowingNeighbors::prefetch(const NeighborIndex& index, std::uint32_t self, std::size_t m) {

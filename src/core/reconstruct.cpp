@@ -6,9 +6,11 @@
 //   map everything back to the caller's frame and indices
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include "core/blend.h"
 #include "core/connect.h"
+#include "core/pass_fits.h"
 #include "core/curves.h"
 #include "core/geometry.h"
 #include "core/hnn_crust.h"
@@ -59,9 +61,17 @@ Connection run_fitconnect(const NeighborIndex& index, const SpatialOrder& order,
   auto schedule = make_schedule(options.schedule, n, options.max_passes, order.rank, order.unrank);
   auto t = Clock::now();
   ConnectState st(index, std::move(schedule), order.rank, order.unrank);
-  prefetch_neighbours(st, resolve_threads(options.threads));
+  const unsigned threads = resolve_threads(options.threads);
+  prefetch_neighbours(st, threads);
   stats.phases.neighbours += lap(t);
-  run_visit_loop(st, options.progress, options.max_operations);
+  {
+    // With a second core, each pass's fits are made ahead of its visits (same results).
+    std::optional<PassFits> ahead;
+    if (threads > 1) st.ahead = &ahead.emplace(st);
+    run_visit_loop(st, options.progress, options.max_operations);
+    if (ahead) ahead->finish();
+    st.ahead = nullptr;
+  }
   check_invariants(st, "reconstruction");
   stats.passes = st.pending->passes() - (st.counters.stalled ? 1 : 0);
   stats.visits = st.counters.visits;

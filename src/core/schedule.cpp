@@ -79,6 +79,13 @@ std::uint32_t ReferenceSchedule::peek(int ahead) const {
   return k == kNoIndex ? kNoIndex : sample(k);
 }
 
+void ReferenceSchedule::pending_in_order(std::vector<std::uint32_t>& out) const {
+  out.clear();
+  out.reserve(pending_.size());
+  for (std::uint32_t k = pending_.lower_bound(0); k != kNoIndex; k = pending_.lower_bound(k + 1))
+    out.push_back(sample(k));
+}
+
 std::unique_ptr<VisitSchedule> make_schedule(Schedule kind, std::size_t n, std::uint64_t max_passes,
                                              std::span<const std::uint32_t> rank,
                                              std::span<const std::uint32_t> unrank) {

@@ -49,6 +49,9 @@ class VisitSchedule {
   /// A guess at the point visited `ahead` (1 or 2) visits after the current one, or kNone: only
   /// a hint for prefetching memory, never used for a decision.
   [[nodiscard]] virtual std::uint32_t peek(int ahead) const = 0;
+  /// The points of U in the order a pass started now would visit them (a guess at the rest of
+  /// the current pass; used to fit ahead, never for a decision).
+  virtual void pending_in_order(std::vector<std::uint32_t>& out) const = 0;
   /// Passes started so far (Table 1's "# Iter").
   [[nodiscard]] virtual std::uint64_t passes() const = 0;
   /// True once next() refused to start a pass because of the cap.
@@ -69,6 +72,7 @@ class ReferenceSchedule final : public VisitSchedule {
   [[nodiscard]] std::size_t pending() const override { return pending_.size(); }
   std::uint32_t next() override;
   [[nodiscard]] std::uint32_t peek(int ahead) const override;
+  void pending_in_order(std::vector<std::uint32_t>& out) const override;
   [[nodiscard]] std::uint64_t passes() const override { return passes_; }
   [[nodiscard]] bool cap_hit() const override { return cap_hit_; }
 

@@ -1,0 +1,93 @@
+// The fits of a pass, made ahead on a helper thread (issue 8: "parallel per-point fits where
+// results cannot depend on order").
+//
+// The visit loop is sequential: REF's order decides the curves (ALGORITHM.md §5.3). But the fit a
+// visit makes depends on nothing the loop changes: it is make_fit() of {p} ∪ K(p), and K(p) grows
+// only when p itself is visited, by one (§5.4 C). At the start of a pass, U is known, and nearly
+// every point in it is visited once in that pass (on the paper's data and the noisy benchmarks,
+// visits per pass are within 3 % of |U| at its start). So a helper thread walks U in visit order
+// and fits each point with its next neighbourhood size, while the main thread visits; a visit
+// takes the helper's fit if it was made for exactly the K(p) it fits, and otherwise (not made yet,
+// or a guess gone stale) fits itself. Either way the fit is the same function of the same input:
+// results are identical, bit for bit, with or without the helper.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <thread>
+#include <vector>
+
+#include "core/fit_state.h"
+
+namespace fitconnect::detail {
+
+struct ConnectState;
+
+class PassFits {
+ public:
+  /// How planned fits get made: by the helper thread, or all at once by start_pass() itself (a
+  /// deterministic mode for tests of the hand-over; no thread, no speed-up).
+  enum class Mode { helper_thread, synchronous };
+  /// Fits smaller than `min_size` points are left to the visit. Measured (docs/performance.md):
+  /// on the paper's files, whose fits are mostly below 100 points, handing fits over cost more
+  /// than it saved; from about 10^3 points a fit is worth it (open ends, noisy spurs).
+  explicit PassFits(const ConnectState& st, std::size_t min_size = 1024,
+                    Mode mode = Mode::helper_thread);
+  ~PassFits();
+  PassFits(const PassFits&) = delete;
+  PassFits& operator=(const PassFits&) = delete;
+
+  /// At the start of a pass, before its first visit (main thread): plans a fit for every point
+  /// of U with its next neighbourhood size. May extend neighbour caches (never K(p) itself).
+  void start_pass(ConnectState& st);
+  /// At the start of visit(p), before K(p) changes: p's planned fit if it was made for the first
+  /// `size` entries of K(p) (the size after this visit's growth). Either way p's plan is
+  /// withdrawn (waiting for the helper if it is fitting p right now).
+  std::optional<PointFit> claim(std::uint32_t p, std::size_t size);
+  /// Stops planning: waits until the helper no longer reads the state (call before the state
+  /// changes other than through visits, and before it is destroyed).
+  void finish();
+
+  /// Fits made ahead and taken by a visit (a measure, not a decision).
+  [[nodiscard]] std::uint64_t used() const { return used_; }
+
+ private:
+  enum Stage : int { kPlanned, kFitting, kReady, kWithdrawn };
+  struct Job {
+    std::uint32_t p = 0;
+    std::uint32_t size = 0;
+    const std::uint32_t* neighbours = nullptr;  // K(p)'s cache: stable until p's claim
+    std::atomic<int> stage{kPlanned};
+    bool failed = false;
+    PointFit fit;
+  };
+
+  void run();
+  void make(Job& job) const;
+  void park();  // waits until the helper has stopped touching jobs_
+
+  std::span<const Point> points_;
+  std::size_t min_size_;
+  Mode mode_;
+  std::unique_ptr<Job[]> jobs_;  // the plan of the current pass, in visit order
+  std::size_t job_count_ = 0, job_capacity_ = 0;
+  std::vector<std::uint32_t> job_of_;  // sample -> its job in the current plan, or kNone
+  std::vector<std::uint32_t> order_;   // scratch: U in visit order
+  std::uint64_t used_ = 0;
+
+  // Hand-over between the main thread and the helper. A plan is published (main), then either
+  // taken (helper: it walks the jobs) or retracted (main, at the end of a pass it was not taken
+  // in), and a taken plan is done when the helper has finished or abandoned the walk.
+  enum Plan : int { kNoPlan, kPublished, kTaken };
+  std::atomic<int> plan_{kNoPlan};
+  std::atomic<std::uint64_t> generation_{0};  // bumped with every plan, and to stop the helper
+  std::atomic<bool> abandon_{false};          // main asks the helper to stop walking
+  std::atomic<bool> stop_{false};
+  std::atomic<bool> sleeping_{false};
+  std::thread helper_;
+};
+
+}  // namespace fitconnect::detail
