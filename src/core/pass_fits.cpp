@@ -9,6 +9,9 @@ namespace {
 
 /// A plan is worth a helper thread once it holds this many fitted points (about 0.1 ms of work).
 constexpr std::size_t kWorthAThread = 4096;
+/// Yields before the helper sleeps between plans: passes follow each other within microseconds,
+/// but a helper that spins longer burns its core for little (a visit never waits for it to wake).
+constexpr int kSpins = 64;
 
 void relax() {
 #if defined(__x86_64__) || defined(__i386__)
@@ -128,7 +131,7 @@ void PassFits::run() {
   while (true) {
     // Wait for a new plan: spin briefly (passes follow each other within microseconds), then
     // sleep.
-    for (int spin = 0; generation_.load() == seen && spin < (1 << 12); ++spin) std::this_thread::yield();
+    for (int spin = 0; generation_.load() == seen && spin < kSpins; ++spin) std::this_thread::yield();
     if (generation_.load() == seen) {
       sleeping_.store(true);
       generation_.wait(seen);
