@@ -1,5 +1,6 @@
 #include "core/pass_fits.h"
 
+#include <algorithm>
 #include <exception>
 
 #include "core/connect.h"
@@ -60,6 +61,9 @@ void PassFits::finish() {
 
 void PassFits::start_pass(ConnectState& st) {
   finish();
+  // K grows by one per visit, so no point's next fit can exceed the largest yet by more than one:
+  // while that is below the threshold there is nothing to plan (and U need not be listed).
+  if (largest_ + 2 < min_size_) return;
   st.pending->pending_in_order(order_);
   if (order_.size() > job_capacity_) {
     job_capacity_ = std::max(order_.size(), 2 * job_capacity_);
@@ -110,6 +114,8 @@ void PassFits::start_pass(ConnectState& st) {
 }
 
 std::optional<PointFit> PassFits::claim(std::uint32_t p, std::size_t size) {
+  largest_ = std::max(largest_, size);
+  if (job_count_ == 0) return std::nullopt;  // no plan: no look at job_of_ (a cache miss per visit)
   const std::uint32_t j = job_of_[p];
   if (j == kNone) return std::nullopt;
   job_of_[p] = kNone;

@@ -77,6 +77,7 @@ class PassFits {
   std::vector<std::uint32_t> job_of_;  // sample -> its job in the current plan, or kNone
   std::vector<std::uint32_t> order_;   // scratch: U in visit order
   std::uint64_t used_ = 0;
+  std::size_t largest_ = 0;  // the largest fit size a visit has asked for
 
   // Hand-over between the main thread and the helper. A plan is published (main), then either
   // taken (helper: it walks the jobs) or retracted (main, at the end of a pass it was not taken
