@@ -2,6 +2,8 @@
 // without them. The synchronous mode makes every planned fit at once, so the hand-over (sizes,
 // points visited twice in a pass, plans gone stale) is exercised deterministically; the helper
 // thread must agree too, bit for bit.
+#include "core/pass_fits.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,7 +14,6 @@
 
 #include "core/connect.h"
 #include "core/neighbors.h"
-#include "core/pass_fits.h"
 #include "core/schedule.h"
 #include "fitconnect/fitconnect.h"
 #include "shapes.h"
@@ -39,12 +40,13 @@ LoopResult run(const std::vector<Point>& pts, Ahead ahead, std::size_t min_size)
   ConnectState st(index, make_schedule(Schedule::reference, pts.size(), 99999));
   std::optional<PassFits> fits;
   if (ahead != Ahead::none)
-    st.ahead = &fits.emplace(st, min_size,
-                             ahead == Ahead::synchronous ? PassFits::Mode::synchronous
-                                                         : PassFits::Mode::helper_thread);
+    st.ahead = &fits.emplace(
+        st, min_size,
+        ahead == Ahead::synchronous ? PassFits::Mode::synchronous : PassFits::Mode::helper_thread);
   run_visit_loop(st, {});
   if (fits) fits->finish();
-  LoopResult r{st.links, st.state, {}, {}, st.counters, st.pending->passes(), fits ? fits->used() : 0};
+  LoopResult r{
+      st.links, st.state, {}, {}, st.counters, st.pending->passes(), fits ? fits->used() : 0};
   for (const PointFit& f : st.fit) {
     r.sides.emplace_back(f.side.all().begin(), f.side.all().end());
     r.sides.back().push_back(static_cast<std::uint32_t>(f.side[0].size()));  // where L1 starts
@@ -69,17 +71,6 @@ void expect_same(const LoopResult& a, const LoopResult& b) {
   EXPECT_EQ(a.passes, b.passes);
 }
 
-std::vector<Point> noisy_circle(std::size_t n, double delta, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::vector<Point> p(n);
-  for (Point& q : p) {
-    const double t = 2 * std::numbers::pi * test::uniform01(rng);
-    const double m = delta * test::uniform01(rng), a = 2 * std::numbers::pi * test::uniform01(rng);
-    q = {std::cos(t) + m * std::cos(a), std::sin(t) + m * std::sin(a)};
-  }
-  return p;
-}
-
 /// An open spiral with a few outliers: its ends and the outliers grow large neighbourhoods, few
 /// points per pass (the case the helper is for).
 std::vector<Point> spiral_with_outliers(std::size_t n, std::uint64_t seed) {
@@ -89,7 +80,8 @@ std::vector<Point> spiral_with_outliers(std::size_t n, std::uint64_t seed) {
     const double t = 1.0 + 4.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(n);
     p.push_back({t * std::cos(t), t * std::sin(t)});
   }
-  for (int i = 0; i < 5; ++i) p.push_back({-14 + 28 * test::uniform01(rng), -14 + 28 * test::uniform01(rng)});
+  for (int i = 0; i < 5; ++i)
+    p.push_back({-14 + 28 * test::uniform01(rng), -14 + 28 * test::uniform01(rng)});
   std::shuffle(p.begin(), p.end(), rng);
   return p;
 }
@@ -106,8 +98,10 @@ std::vector<Point> shuffled_grid(int side) {
 }  // namespace
 
 TEST(PassFits, SynchronousHandOverLeavesTheLoopUnchanged) {
-  const std::vector<std::vector<Point>> inputs = {noisy_circle(2000, 0.03, 1), noisy_circle(1500, 0.1, 2),
-                                                  spiral_with_outliers(400, 3), shuffled_grid(9)};
+  const std::vector<std::vector<Point>> inputs = {
+      test::noisy_circle_at_random_angles(2000, 0.03, 1),
+      test::noisy_circle_at_random_angles(1500, 0.1, 2), spiral_with_outliers(400, 3),
+      shuffled_grid(9)};
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     SCOPED_TRACE(i);
     const LoopResult plain = run(inputs[i], Ahead::none, 0);
@@ -120,7 +114,8 @@ TEST(PassFits, SynchronousHandOverLeavesTheLoopUnchanged) {
 }
 
 TEST(PassFits, HelperThreadLeavesTheLoopUnchanged) {
-  for (const auto& pts : {noisy_circle(3000, 0.05, 4), spiral_with_outliers(600, 5)}) {
+  for (const auto& pts :
+       {test::noisy_circle_at_random_angles(3000, 0.05, 4), spiral_with_outliers(600, 5)}) {
     const LoopResult plain = run(pts, Ahead::none, 0);
     expect_same(plain, run(pts, Ahead::helper_thread, 0));
     expect_same(plain, run(pts, Ahead::helper_thread, 64));

@@ -19,6 +19,19 @@ inline double uniform01(std::mt19937_64& rng) {
   return static_cast<double>(rng() >> 11) * 0x1.0p-53;
 }
 
+/// n samples of the unit circle at random angles, each moved by up to `delta` in a random
+/// direction (the visit-loop tests' noisy input: random order, growth, ties in nothing).
+inline std::vector<Point> noisy_circle_at_random_angles(std::size_t n, double delta, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<Point> p(n);
+  for (Point& q : p) {
+    const double t = 2 * std::numbers::pi * uniform01(rng);
+    const double m = delta * uniform01(rng), a = 2 * std::numbers::pi * uniform01(rng);
+    q = {std::cos(t) + m * std::cos(a), std::sin(t) + m * std::sin(a)};
+  }
+  return p;
+}
+
 /// n samples of a circle at equal angles, starting at angle `phase`.
 inline std::vector<Point> circle(std::size_t n, double r = 1.0, Point c = {0, 0}, double phase = 0) {
   std::vector<Point> p(n);

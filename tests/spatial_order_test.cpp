@@ -69,19 +69,8 @@ LoopResult run_permuted(const std::vector<Point>& pts) {
   return r;
 }
 
-std::vector<Point> noisy_circle(std::size_t n, double delta, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::vector<Point> p(n);
-  for (Point& q : p) {
-    const double t = 2 * std::numbers::pi * test::uniform01(rng);
-    const double m = delta * test::uniform01(rng), a = 2 * std::numbers::pi * test::uniform01(rng);
-    q = {std::cos(t) + m * std::cos(a), std::sin(t) + m * std::sin(a)};
-  }
-  return p;
-}
-
 TEST(SpatialOrder, IsAPermutationThatKeepsNearPointsNear) {
-  const auto pts = noisy_circle(5000, 0.01, 3);
+  const auto pts = test::noisy_circle_at_random_angles(5000, 0.01, 3);
   const SpatialOrder order = make_spatial_order(pts);
   std::vector<std::uint32_t> sorted = order.rank;
   std::sort(sorted.begin(), sorted.end());
@@ -127,7 +116,8 @@ TEST(SpatialOrder, KnnTiesGoByRankNotByInternalIndex) {
 TEST(SpatialOrder, VisitLoopIsUnchangedByTheRenumbering) {
   for (std::uint64_t seed = 1; seed <= 12; ++seed) {
     const std::size_t n = 200 + 150 * seed;
-    const auto pts = noisy_circle(n, static_cast<double>(seed % 4) * 3.0 * 2 * std::numbers::pi / double(n), seed);
+    const double delta = static_cast<double>(seed % 4) * 3.0 * 2 * std::numbers::pi / double(n);
+    const auto pts = test::noisy_circle_at_random_angles(n, delta, seed);
     const LoopResult a = run_identity(pts), b = run_permuted(pts);
     EXPECT_EQ(a.links, b.links) << "seed " << seed;
     EXPECT_EQ(a.state, b.state) << "seed " << seed;

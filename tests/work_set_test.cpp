@@ -1,11 +1,12 @@
 // The work set (exact duplicates folded onto their smallest index) and the spatial numbering's
 // tie order, against brute-force oracles.
+#include "core/work_set.h"
+
 #include <gtest/gtest.h>
 
 #include <random>
 
 #include "core/spatial_order.h"
-#include "core/work_set.h"
 
 using namespace fitconnect;
 using namespace fitconnect::detail;
@@ -14,7 +15,8 @@ TEST(WorkSet, DuplicatesGoToTheSmallestIndexAsABruteForceSearchSays) {
   std::mt19937_64 rng(7);
   std::uniform_int_distribution<int> coord(-20, 20);
   std::vector<Point> pts;
-  for (int i = 0; i < 3000; ++i) pts.push_back({coord(rng) * 0.5, coord(rng) * 0.25});  // many repeats
+  for (int i = 0; i < 3000; ++i)
+    pts.push_back({coord(rng) * 0.5, coord(rng) * 0.25});  // many repeats
   pts.push_back({-0.0, 0.0});  // -0.0 == 0.0: the same point as (0, 0) and (0, -0)
   pts.push_back({0.0, -0.0});
   const WorkSet w = make_work_set(pts);

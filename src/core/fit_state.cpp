@@ -192,7 +192,8 @@ PointFit make_fit(std::span<const Point> points, std::uint32_t p,
       // form is exact (the same products and sums); otherwise the general test.
       const double tiny = 1e-12 * c.radius, l2 = tiny * tiny;
       if (l2 > 1e-290 && l2 < 1e290)
-        fit.conforming = !(nearest_to_centre < l2) && conforming_with_ends(fit, points, p, t0, t1, true);
+        fit.conforming =
+            !(nearest_to_centre < l2) && conforming_with_ends(fit, points, p, t0, t1, true);
       else
         fit.conforming = conforming_with_ends(fit, points, p, t0, t1);
     }

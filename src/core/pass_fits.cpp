@@ -45,7 +45,8 @@ void PassFits::make(Job& job) const {
 
 void PassFits::park() {
   int published = kPublished;
-  if (plan_.compare_exchange_strong(published, kNoPlan)) return;  // never taken: nothing to wait for
+  if (plan_.compare_exchange_strong(published, kNoPlan))
+    return;  // never taken: nothing to wait for
   abandon_.store(true);
   while (plan_.load() != kNoPlan) relax();  // at most the one fit the helper is making
 }
@@ -73,8 +74,10 @@ void PassFits::start_pass(ConnectState& st) {
   for (std::uint32_t q : order_) {
     // The size of K(q) after its visit in this pass (§5.4 C), if that visit refits.
     std::size_t size = 0;
-    if (st.state[q] == State::unvisited) size = 2;
-    else if (!st.knn[q].exhausted(st.index)) size = st.knn[q].size() + 1;
+    if (st.state[q] == State::unvisited)
+      size = 2;
+    else if (!st.knn[q].exhausted(st.index))
+      size = st.knn[q].size() + 1;
     if (size + 1 < min_size_ || size == 0) continue;
     // The job reads q's neighbour cache, so it must hold the whole neighbourhood now: the visit
     // then grows K(q) inside it, and nothing else touches it until q's claim.
@@ -137,7 +140,8 @@ void PassFits::run() {
   while (true) {
     // Wait for a new plan: spin briefly (passes follow each other within microseconds), then
     // sleep.
-    for (int spin = 0; generation_.load() == seen && spin < kSpins; ++spin) std::this_thread::yield();
+    for (int spin = 0; generation_.load() == seen && spin < kSpins; ++spin)
+      std::this_thread::yield();
     if (generation_.load() == seen) {
       sleeping_.store(true);
       generation_.wait(seen);
@@ -150,7 +154,8 @@ void PassFits::run() {
     for (std::size_t j = 0; j < job_count_ && !abandon_.load(std::memory_order_relaxed); ++j) {
       Job& job = jobs_[j];
       int expected = kPlanned;
-      if (!job.stage.compare_exchange_strong(expected, kFitting, std::memory_order_acq_rel)) continue;
+      if (!job.stage.compare_exchange_strong(expected, kFitting, std::memory_order_acq_rel))
+        continue;
       make(job);
       job.stage.store(kReady, std::memory_order_release);
     }
