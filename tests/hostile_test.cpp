@@ -103,15 +103,6 @@ TEST(Hostile, CollinearPointsGiveOneOpenCurveInOrder) {
   EXPECT_EQ(check_line(fc, position), "");
 }
 
-/// An n x n grid of unit spacing, shuffled.
-std::vector<Point> shuffled_grid(int n, std::uint64_t seed) {
-  std::vector<Point> pts;
-  pts.reserve(static_cast<std::size_t>(n) * static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) pts.push_back({static_cast<double>(i), static_cast<double>(j)});
-  return shuffled(pts, seed);
-}
-
 TEST(Hostile, GridKeepsTheGuarantees) {
   auto grid = [](int n) { return shuffled_grid(n, 5); };
   const auto big = grid(300);

@@ -86,14 +86,6 @@ std::vector<Point> spiral_with_outliers(std::size_t n, std::uint64_t seed) {
   return p;
 }
 
-std::vector<Point> shuffled_grid(int side) {
-  std::vector<Point> pts;
-  for (int y = 0; y < side; ++y)
-    for (int x = 0; x < side; ++x) pts.push_back({double(x), double(y)});
-  std::mt19937_64 rng(11);
-  std::shuffle(pts.begin(), pts.end(), rng);
-  return pts;
-}
 
 }  // namespace
 
@@ -101,7 +93,7 @@ TEST(PassFits, SynchronousHandOverLeavesTheLoopUnchanged) {
   const std::vector<std::vector<Point>> inputs = {
       test::noisy_circle_at_random_angles(2000, 0.03, 1),
       test::noisy_circle_at_random_angles(1500, 0.1, 2), spiral_with_outliers(400, 3),
-      shuffled_grid(9)};
+      test::shuffled_grid(9, 11)};
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     SCOPED_TRACE(i);
     const LoopResult plain = run(inputs[i], Ahead::none, 0);

@@ -87,6 +87,15 @@ inline std::vector<Point> shuffled(std::vector<Point> p, std::uint64_t seed) {
   return p;
 }
 
+/// An n x n grid of unit spacing, shuffled (exact distance ties everywhere).
+inline std::vector<Point> shuffled_grid(int n, std::uint64_t seed) {
+  std::vector<Point> pts;
+  pts.reserve(static_cast<std::size_t>(n) * static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) pts.push_back({static_cast<double>(i), static_cast<double>(j)});
+  return shuffled(pts, seed);
+}
+
 /// The permutation behind shuffled(): shuffled(p, seed)[i] == p[shuffle_order(p.size(), seed)[i]].
 inline std::vector<std::size_t> shuffle_order(std::size_t n, std::uint64_t seed) {
   std::vector<std::size_t> order(n);

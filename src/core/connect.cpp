@@ -428,7 +428,7 @@ void visit(ConnectState& st, std::uint32_t p) {
 void prefetch_neighbours(ConnectState& st, unsigned threads) {
   parallel_for(st.size(), threads, [&](std::size_t begin, std::size_t end) {
     for (std::size_t p = begin; p < end; ++p)
-      st.knn[p].prefetch(st.index, static_cast<std::uint32_t>(p), 8);
+      st.knn[p].ensure_cached(st.index, static_cast<std::uint32_t>(p), 8);
   });
 }
 

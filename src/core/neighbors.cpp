@@ -164,11 +164,6 @@ void GrowingNeighbors::ensure_cached(const NeighborIndex& index, std::uint32_t s
   }
 }
 
-void GrowingNeighbors::prefetch(const NeighborIndex& index, std::uint32_t self, std::size_t m) {
-  m = std::min(m, index.size() > 0 ? index.size() - 1 : 0);
-  if (m > cache_.size()) cache_ = index.nearest_others(self, m);
-}
-
 bool GrowingNeighbors::grow(const NeighborIndex& index, std::uint32_t self) {
   if (exhausted(index)) return false;
   grow_to(index, self, size_ + 1);

@@ -61,11 +61,8 @@ class GrowingNeighbors {
   [[nodiscard]] bool exhausted(const NeighborIndex& index) const { return size_ + 1 >= index.size(); }
   /// Extends K(p) to min(k, N - 1) entries.
   void grow_to(const NeighborIndex& index, std::uint32_t self, std::size_t k);
-  /// Fills the cache with the min(m, N - 1) nearest samples without growing K(p) (a parallel
-  /// prefetch: it touches only this list).
-  void prefetch(const NeighborIndex& index, std::uint32_t self, std::size_t m);
   /// Makes the cache hold at least min(k, N - 1) samples (fetching in doubling batches), without
-  /// growing K(p).
+  /// growing K(p). It touches only this list, so lists can be filled in parallel.
   void ensure_cached(const NeighborIndex& index, std::uint32_t self, std::size_t k);
   /// Appends the next nearest sample; false when already exhausted.
   bool grow(const NeighborIndex& index, std::uint32_t self);
