@@ -114,19 +114,25 @@ TEST(Hostile, GridKeepsTheGuarantees) {
   EXPECT_FALSE(fc.stats.pass_cap_hit);
 }
 
+/// reconstruct() under a work limit: the LimitExceeded message, or "" when it did not throw.
+std::string work_limit_error(const std::vector<Point>& pts, std::uint64_t limit) {
+  Options o;
+  o.max_operations = limit;
+  try {
+    (void)reconstruct(pts, o);
+  } catch (const LimitExceeded& e) {
+    return e.what();
+  }
+  return "";
+}
+
 // A grid is not a set of curve samples: FitConnect's neighbourhoods grow for a long time there
 // (docs/robustness.md). Options::max_operations bounds that deterministically with a clear error.
 TEST(Hostile, WorkLimitStopsAGridWithAClearError) {
-  Options o;
-  o.max_operations = 200'000;
-  try {
-    (void)reconstruct(shuffled_grid(100, 3), o);
-    FAIL() << "expected LimitExceeded";
-  } catch (const LimitExceeded& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("over the work limit of 200000"), std::string::npos) << what;
-    EXPECT_NE(what.find("of 10000 samples still unsettled"), std::string::npos) << what;
-  }
+  const std::string what = work_limit_error(shuffled_grid(100, 3), 200'000);
+  ASSERT_FALSE(what.empty()) << "expected LimitExceeded";
+  EXPECT_NE(what.find("over the work limit of 200000"), std::string::npos) << what;
+  EXPECT_NE(what.find("of 10000 samples still unsettled"), std::string::npos) << what;
 }
 
 // The 1000 x 1000 grid with FitConnect: a clear error within a bounded time (about 5 s in
@@ -136,14 +142,9 @@ TEST(Hostile, MillionPointGridStopsAtTheWorkLimit) {
 #if defined(__SANITIZE_ADDRESS__)
   GTEST_SKIP() << "10^6 points: Release build only (the 100 x 100 grid covers this under ASan)";
 #else
-  Options o;
-  o.max_operations = 10'000'000;
-  try {
-    (void)reconstruct(shuffled_grid(1000, 5), o);
-    FAIL() << "expected LimitExceeded";
-  } catch (const LimitExceeded& e) {
-    EXPECT_NE(std::string(e.what()).find("samples still unsettled"), std::string::npos) << e.what();
-  }
+  const std::string what = work_limit_error(shuffled_grid(1000, 5), 10'000'000);
+  ASSERT_FALSE(what.empty()) << "expected LimitExceeded";
+  EXPECT_NE(what.find("samples still unsettled"), std::string::npos) << what;
 #endif
 }
 
