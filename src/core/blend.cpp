@@ -60,6 +60,8 @@ std::vector<Point> blend_positions(std::span<const Point> pts, const std::vector
       const double lo = gi.coordinate(pts[i], pts[fi.side[0].back()]);
       const double hi = gi.coordinate(pts[i], pts[fi.side[1].back()]);
       const double scale = gi.is_line ? std::max(hi - lo, 1e-300) : 1.0;
+      // The arc [lo, hi] lies within a quarter turn of i, with room for the tolerance.
+      const bool quarter_arc = std::max(-lo, hi) < 1.5;
       std::size_t slot = offset[i];
       for (int s = 0; s < 2; ++s) {
         for (std::uint32_t k : fi.side[static_cast<std::size_t>(s)]) {
@@ -67,7 +69,6 @@ std::vector<Point> blend_positions(std::span<const Point> pts, const std::vector
           if (frozen[k] || !fit[k].exists()) continue;
           const Point nk = own_normal(pts, fit[k], k);
           if (nk.x == 0.0 && nk.y == 0.0) continue;  // k at its own centre (§9.6)
-          const double theta_k = gi.coordinate(pts[i], pts[k]);
           // Intersections of the line pts[k] + t·nk with Γ(i).
           Point cand[2];
           int count = 0;
@@ -86,15 +87,24 @@ std::vector<Point> blend_positions(std::span<const Point> pts, const std::vector
             cand[count++] = pts[k] + (-b - root) * nk;
             cand[count++] = pts[k] + (-b + root) * nk;
           }
-          int best = -1;
-          double best_gap = 0.0;
+          const double tol = kArcTolerance * scale;
+          double theta[2];
+          bool inside[2] = {false, false};
           for (int j = 0; j < count; ++j) {
-            const double theta = gi.coordinate(pts[i], cand[j]);
-            const double tol = kArcTolerance * scale;
-            if (theta < lo - tol || theta > hi + tol) continue;  // outside i's arc
-            if ((s == 0) != (theta < 0.0) && std::abs(theta) > tol) continue;  // k's side of i
-            const double gap = std::abs(theta - theta_k);
-            if (best < 0 || gap < best_gap) best = j, best_gap = gap;
+            // Behind the centre (over a quarter turn from i) is off an arc within a quarter turn:
+            // no atan2 needed (the far intersection usually is).
+            if (!gi.is_line && quarter_arc && dot(cand[j] - gi.center, pts[i] - gi.center) < 0.0)
+              continue;
+            theta[j] = gi.coordinate(pts[i], cand[j]);
+            if (theta[j] < lo - tol || theta[j] > hi + tol) continue;  // outside i's arc
+            if ((s == 0) != (theta[j] < 0.0) && std::abs(theta[j]) > tol) continue;  // k's side
+            inside[j] = true;
+          }
+          // Both qualify: the one angularly closer to k (REF, ALGORITHM.md §6.3).
+          int best = inside[0] ? 0 : inside[1] ? 1 : -1;
+          if (inside[0] && inside[1]) {
+            const double theta_k = gi.coordinate(pts[i], pts[k]);
+            best = std::abs(theta[1] - theta_k) < std::abs(theta[0] - theta_k) ? 1 : 0;
           }
           if (best < 0) continue;
           contribution[at] = cand[best];

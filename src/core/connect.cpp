@@ -54,11 +54,13 @@ std::uint32_t farthest_consistent_neighbour(const ConnectState& st, std::uint32_
 
 /// Purge(x, s) (F6): cut every fixed curve point in L_s(x) that is not on x's own chain.
 void purge(ConnectState& st, std::uint32_t x, int s) {
-  const auto sides = st.fit[x].side[s];
-  const std::vector<std::uint32_t> list(sides.begin(), sides.end());
+  // x's list is only read before anything is cut (and cutting demotes, which never reorders a
+  // fit), so a view of it will do.
+  const auto list = st.fit[x].side[s];
   // Collect first: unlinking changes the links the walk follows (and the marks are scratch).
   const std::uint32_t walked = mark_chain(st, x, s, list);
-  std::vector<std::uint32_t> foreign;
+  thread_local std::vector<std::uint32_t> foreign;  // scratch: a purge runs on most links
+  foreign.clear();
   for (std::uint32_t y : list)
     if (is_on_curve(st.state[y]) && !st.chain_marks.has(y, walked)) foreign.push_back(y);
   for (std::uint32_t y : foreign)
@@ -109,7 +111,8 @@ void update_links(ConnectState& st, std::uint32_t p) {
     const int rp = st.fit[q].rank_in(jq, p);
     const auto a_list = st.fit[p].side[i];
     const auto b_list = st.fit[q].side[jq];
-    std::vector<std::uint32_t> redundant;
+    thread_local std::vector<std::uint32_t> redundant;  // scratch, as in purge()
+    redundant.clear();
     for (int a = 0; a < rq; ++a) {
       const std::uint32_t x = a_list[a];
       if (is_pending(st.state[x]) &&

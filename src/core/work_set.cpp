@@ -40,6 +40,8 @@ WorkSet make_work_set(std::span<const Point> input) {
     exponent += 1;  // diagonal / 2^exponent in [0.5, 1)
   }
   w.exponent = exponent;
+  w.factor = power_of_two_factor(exponent);
+  const double to_work = power_of_two_factor(-exponent);
   // Exact duplicates: a hash table of the distinct points seen so far, filled in index order, so
   // each point maps to the smallest index holding the same coordinates (O(n); a sort by
   // coordinates was a third of the set-up time at 10^6 points). +0.0 makes -0.0 hash like 0.0,
@@ -62,7 +64,8 @@ WorkSet make_work_set(std::span<const Point> input) {
   std::vector<std::uint32_t> representative(n);
   for (std::uint32_t i = 0; i < n; ++i) {
     std::size_t at = hash(input[i]) & (slots - 1);
-    while (table[at] != Sample::none && !(input[table[at]] == input[i])) at = (at + 1) & (slots - 1);
+    while (table[at] != Sample::none && !(input[table[at]] == input[i]))
+      at = (at + 1) & (slots - 1);
     if (table[at] == Sample::none) table[at] = i;
     representative[i] = table[at];
   }
@@ -71,7 +74,8 @@ WorkSet make_work_set(std::span<const Point> input) {
     if (representative[i] != i) continue;
     w.unique_of[i] = static_cast<std::uint32_t>(w.points.size());
     w.original.push_back(i);
-    w.points.push_back({std::ldexp(input[i].x, -exponent), std::ldexp(input[i].y, -exponent)});
+    w.points.push_back({times_power_of_two(input[i].x, -exponent, to_work),
+                        times_power_of_two(input[i].y, -exponent, to_work)});
   }
   for (std::uint32_t i = 0; i < n; ++i) w.unique_of[i] = w.unique_of[representative[i]];
   return w;

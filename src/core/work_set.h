@@ -12,18 +12,31 @@
 
 namespace fitconnect::detail {
 
+/// v * 2^e, correctly rounded as by std::ldexp. `factor` is 2^e precomputed, or 0 where 2^e is not
+/// a normal double: a plain product rounds exactly once too, and costs a tenth of ldexp.
+inline double times_power_of_two(double v, int e, double factor) {
+  return factor != 0.0 ? v * factor : std::ldexp(v, e);
+}
+/// 2^e if it is a normal double, else 0 (for times_power_of_two).
+inline double power_of_two_factor(int e) {
+  return e >= -1022 && e <= 1023 ? std::ldexp(1.0, e) : 0.0;
+}
+
 /// The distinct samples in the unit frame, with the maps to and from the caller's indices.
 struct WorkSet {
   int exponent = 0;                      ///< original = 2^exponent * work (exact)
+  double factor = 1.0;                   ///< power_of_two_factor(exponent)
   std::vector<Point> points;             ///< distinct samples (work frame), in input order
   std::vector<std::uint32_t> original;   ///< distinct sample -> its smallest input index
   std::vector<std::uint32_t> unique_of;  ///< input index -> distinct sample
 
   [[nodiscard]] Point to_original(Point p) const {
-    return {std::ldexp(p.x, exponent), std::ldexp(p.y, exponent)};
+    return {times_power_of_two(p.x, exponent, factor), times_power_of_two(p.y, exponent, factor)};
   }
   /// A length in the work frame, in the caller's units.
-  [[nodiscard]] double to_original(double length) const { return std::ldexp(length, exponent); }
+  [[nodiscard]] double to_original(double length) const {
+    return times_power_of_two(length, exponent, factor);
+  }
 };
 
 /// Throws InvalidInput for a non-finite coordinate or more than max_points points.
