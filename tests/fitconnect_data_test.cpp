@@ -68,9 +68,10 @@ TEST_P(OneClosedCurve, CountWithinToleranceOfRef) {
       << c.file << ": " << out << " output vertices, REF " << c.ref_out;
 }
 
-// Known divergences (closing note of the connectivity issue): on bot.txt and the two noisiest
-// circles our counts differ from REF by more than 10% although every rule of ALGORITHM.md is
-// followed; REF keeps points as float and breaks kNN ties differently. They keep the topology.
+// Known divergences (issue 3, docs/algorithm.md "Parity with REF"): on bot.txt and the two
+// noisiest circles our counts differ from REF by more than 10%. They keep the topology. Rounding
+// the input to float (as REF stores it) changes nothing, and these files have no kNN ties; every
+// file whose operation count differs from the paper's has a sharp corner that is later dissolved.
 INSTANTIATE_TEST_SUITE_P(
     Paper, OneClosedCurve,
     testing::Values(RefCase{"paper/Keyboard0.txt", true, 448, 0.10},
@@ -98,6 +99,34 @@ INSTANTIATE_TEST_SUITE_P(
                     RefCase{"synthetic/tab1_bunny_highnoise.txt", false, 263, 0.10},
                     RefCase{"synthetic/fig10c_bunny_highnoise_srand1.txt", false, 248, 0.10},
                     RefCase{"synthetic/fig4_fig7b_highnoiseclosed.txt", false, 17, 0.30}));
+
+// The paper's Table 1 counts REF's passes ("# Iter") and fitted points ("Operations"). They pin
+// down the whole visit sequence, not just the output: on these files ours are identical.
+struct Table1Case {
+  const char* file;
+  std::uint64_t passes;
+  std::uint64_t operations;
+};
+
+void PrintTo(const Table1Case& c, std::ostream* os) { *os << c.file; }
+
+class Table1Counters : public testing::TestWithParam<Table1Case> {};
+
+TEST_P(Table1Counters, PassesAndOperationsEqualThePapers) {
+  const Table1Case& c = GetParam();
+  REQUIRE_DATA(path, c.file);
+  const Result r = reconstruct(load(path, false));
+  EXPECT_EQ(r.stats.passes, c.passes) << c.file;
+  EXPECT_EQ(r.stats.operations, c.operations) << c.file;
+}
+
+INSTANTIATE_TEST_SUITE_P(Synthetic, Table1Counters,
+                         testing::Values(Table1Case{"synthetic/tab1_circle_0.1r.txt", 3, 440},
+                                         Table1Case{"synthetic/tab1_circle_0.25r.txt", 18, 2008},
+                                         Table1Case{"synthetic/tab1_lfs_0.txt", 1, 348},
+                                         Table1Case{"synthetic/tab1_lfs_0.1.txt", 1, 348},
+                                         Table1Case{"synthetic/tab1_lfs_1_3.txt", 2, 368},
+                                         Table1Case{"synthetic/tab1_lfs_0.5.txt", 2, 388}));
 
 TEST(SyntheticTopology, HoleWithOutliersGivesTwoClosedCurvesAndDropsTheOutliers) {
   REQUIRE_DATA(path, "synthetic/fig7a_holeoutliers.txt");
