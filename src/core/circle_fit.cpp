@@ -36,20 +36,12 @@ CircleFit fit_impl(std::size_t n, Get get) {
   }
   cx /= static_cast<double>(n);
   cy /= static_cast<double>(n);
-  double ss = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Point q = get(i);
-    ss += (q.x - cx) * (q.x - cx) + (q.y - cy) * (q.y - cy);
-  }
-  const double scale = std::sqrt(ss / static_cast<double>(n));
-  // All points coincide (to the precision of their coordinates): no fit is defined.
-  const double magnitude = std::max({std::abs(cx), std::abs(cy), std::numeric_limits<double>::min()});
-  if (!(scale > 1e-14 * magnitude) || !std::isfinite(scale)) return fit;
-
+  // The centred moments in one pass; normalising them afterwards by powers of the RMS radius s is
+  // the same as normalising the points first (x/s, y/s), without a second pass to find s.
   Moments m;
   for (std::size_t i = 0; i < n; ++i) {
     const Point q = get(i);
-    const double x = (q.x - cx) / scale, y = (q.y - cy) / scale, z = x * x + y * y;
+    const double x = q.x - cx, y = q.y - cy, z = x * x + y * y;
     m.mxx += x * x;
     m.myy += y * y;
     m.mxy += x * y;
@@ -58,7 +50,13 @@ CircleFit fit_impl(std::size_t n, Get get) {
     m.mzz += z * z;
   }
   const double inv = 1.0 / static_cast<double>(n);
-  m.mxx *= inv, m.myy *= inv, m.mxy *= inv, m.mxz *= inv, m.myz *= inv, m.mzz *= inv;
+  const double s2 = (m.mxx + m.myy) * inv;  // mean squared distance to the centroid
+  const double scale = std::sqrt(s2);
+  // All points coincide (to the precision of their coordinates): no fit is defined.
+  const double magnitude = std::max({std::abs(cx), std::abs(cy), std::numeric_limits<double>::min()});
+  if (!(scale > 1e-14 * magnitude) || !std::isfinite(scale)) return fit;
+  const double inv2 = inv / s2, inv3 = inv2 / scale, inv4 = inv2 / s2;
+  m.mxx *= inv2, m.myy *= inv2, m.mxy *= inv2, m.mxz *= inv3, m.myz *= inv3, m.mzz *= inv4;
   const double mz = m.mxx + m.myy;  // = 1 after normalisation
   const double cov_xy = m.mxx * m.myy - m.mxy * m.mxy;
 
