@@ -352,6 +352,24 @@ TEST(CircleFit, HugeAndTinyCoordinates) {
   EXPECT_NEAR(fh.radius, 1e6, 1e-3);
 }
 
+TEST(CircleFit, ExtremeScalesGiveTheSameCircleAsUnitData) {
+  // Fourth powers of coordinates near 1e-150 underflow and near 1e150 overflow: the fit must not
+  // depend on them. Each arc is the unit arc scaled by a power of two, so the exact answer is the
+  // unit fit scaled.
+  const auto unit = test::arc(25, 1.0, 0.3, 1.9, {0.25, -0.5});
+  const CircleFit f1 = fit_circle(unit);
+  ASSERT_TRUE(f1.valid && !f1.is_line);
+  for (int e : {-600, -500, -300, 300, 500, 600}) {
+    std::vector<Point> scaled;
+    for (Point q : unit) scaled.push_back({std::ldexp(q.x, e), std::ldexp(q.y, e)});
+    const CircleFit f = fit_circle(scaled);
+    ASSERT_TRUE(f.valid && !f.is_line) << "2^" << e;
+    EXPECT_NEAR(std::ldexp(f.radius, -e), f1.radius, 1e-12) << "2^" << e;
+    EXPECT_NEAR(std::ldexp(f.center.x, -e), f1.center.x, 1e-12) << "2^" << e;
+    EXPECT_NEAR(std::ldexp(f.center.y, -e), f1.center.y, 1e-12) << "2^" << e;
+  }
+}
+
 TEST(CircleFit, ScaleAndTranslationInvariance) {
   auto pts = test::arc(30, 1.0, 0.5, 2.5, {0.3, -0.2});
   test::add_noise(pts, 0.05, 9);

@@ -37,25 +37,45 @@ CircleFit fit_impl(std::size_t n, Get get) {
   cx /= static_cast<double>(n);
   cy /= static_cast<double>(n);
   // The centred moments in one pass; normalising them afterwards by powers of the RMS radius s is
-  // the same as normalising the points first (x/s, y/s), without a second pass to find s.
-  Moments m;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Point q = get(i);
-    const double x = q.x - cx, y = q.y - cy, z = x * x + y * y;
-    m.mxx += x * x;
-    m.myy += y * y;
-    m.mxy += x * y;
-    m.mxz += x * z;
-    m.myz += y * z;
-    m.mzz += z * z;
-  }
+  // the same as normalising the points first (x/s, y/s), without a second pass to find s. Their
+  // fourth powers would underflow or overflow at extreme scales: there the points are first
+  // brought to unit extent by a power of two, which is exact, so the result is the same.
+  auto moments = [&](double unit) {
+    Moments m;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Point q = get(i);
+      const double x = (q.x - cx) * unit, y = (q.y - cy) * unit, z = x * x + y * y;
+      m.mxx += x * x;
+      m.myy += y * y;
+      m.mxy += x * y;
+      m.mxz += x * z;
+      m.myz += y * z;
+      m.mzz += z * z;
+    }
+    return m;
+  };
   const double inv = 1.0 / static_cast<double>(n);
-  const double s2 = (m.mxx + m.myy) * inv;  // mean squared distance to the centroid
-  const double scale = std::sqrt(s2);
+  double unit = 1.0;
+  Moments m = moments(unit);
+  double s2 = (m.mxx + m.myy) * inv;  // mean squared distance to the centroid
+  if (!(s2 > 1e-100 && s2 < 1e100)) {
+    double extent = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Point q = get(i);
+      extent = std::max(extent, std::max(std::abs(q.x - cx), std::abs(q.y - cy)));
+    }
+    int e = 0;
+    std::frexp(extent, &e);
+    unit = std::ldexp(1.0, -std::clamp(e, -1000, 1000));
+    m = moments(unit);
+    s2 = (m.mxx + m.myy) * inv;
+  }
+  const double unit_scale = std::sqrt(s2);
+  const double scale = unit_scale / unit;  // in the caller's units (exact)
   // All points coincide (to the precision of their coordinates): no fit is defined.
   const double magnitude = std::max({std::abs(cx), std::abs(cy), std::numeric_limits<double>::min()});
-  if (!(scale > 1e-14 * magnitude) || !std::isfinite(scale)) return fit;
-  const double inv2 = inv / s2, inv3 = inv2 / scale, inv4 = inv2 / s2;
+  if (!(scale > 1e-14 * magnitude) || !std::isfinite(scale) || !(s2 > 0.0)) return fit;
+  const double inv2 = inv / s2, inv3 = inv2 / unit_scale, inv4 = inv2 / s2;
   m.mxx *= inv2, m.myy *= inv2, m.mxy *= inv2, m.mxz *= inv3, m.myz *= inv3, m.mzz *= inv4;
   const double mz = m.mxx + m.myy;  // = 1 after normalisation
   const double cov_xy = m.mxx * m.myy - m.mxy * m.mxy;
