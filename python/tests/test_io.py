@@ -39,6 +39,18 @@ def mask_seconds(text):
     return re.sub(r'"phases":\{[^}]*\}', '"phases":{}', text)
 
 
+def assert_same_text(ours, theirs):
+    """Equality of two long JSON texts, reported as the first difference: pytest's own diff of two
+    100 kB one-line strings takes minutes (a stale module against a fresh CLI took ten)."""
+    if ours == theirs:
+        return
+    at = next((i for i, (a, b) in enumerate(zip(ours, theirs)) if a != b),
+              min(len(ours), len(theirs)))
+    lo, hi = max(0, at - 60), at + 60
+    raise AssertionError(f"texts differ at offset {at} (lengths {len(ours)}, {len(theirs)}): "
+                         f"...{ours[lo:hi]!r} vs ...{theirs[lo:hi]!r}")
+
+
 def test_read_points_round_trips_text_exactly(tmp_path):
     p = noisy_two_curves()
     save_xy(p, tmp_path / "in.xy")
@@ -119,7 +131,7 @@ def test_to_json_matches_the_cli_byte_for_byte(tmp_path, method, details, denois
                                     denoise=denoise)
     ours = result.to_json(details=details)
     assert re.search(r'"seconds":[-+0-9.eE]+', ours)
-    assert mask_seconds(ours) == mask_seconds(cli)
+    assert_same_text(mask_seconds(ours), mask_seconds(cli))
     # And Python's own array, not re-read from the file, gives the same bytes.
     direct = fitconnect.reconstruct(p, method=method, denoise=denoise).to_json(details=details)
-    assert mask_seconds(direct) == mask_seconds(cli)
+    assert_same_text(mask_seconds(direct), mask_seconds(cli))
