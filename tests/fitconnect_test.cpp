@@ -68,6 +68,31 @@ TEST(FitConnect, NoisyCircleStaysOneClosedCurve) {
   }
 }
 
+// A dense noisy circle (δ = 3h) where REF's rule lets one open end grow for thousands of passes:
+// a 4-8 point loop of noise on its free side, or a terminus whose fit does not reach it, keeps
+// it from linking. The bound on open ends stops it at 1,024 neighbours and clears the blocker
+// (features.h, unblock_open_end), and the curve still closes within the noise of the truth.
+TEST(FitConnect, BlockedOpenEndsStopGrowingAndTheCircleStillCloses) {
+  const std::size_t n = 20000;
+  const double h = 2 * std::numbers::pi / n;
+  const auto pts = noisy_circle_at_random_angles(n, 3 * h, 5);
+  Options bounded, ref;
+  ref.bound_open_ends = false;
+  const Result r = reconstruct(pts, bounded), r_ref = reconstruct(pts, ref);
+  for (const Result* x : {&r, &r_ref}) {
+    ASSERT_EQ(check_manifold(*x, n), "");
+    ASSERT_EQ(x->curves.size(), 1u);
+    EXPECT_TRUE(x->curves[0].closed);
+    EXPECT_GT(x->curves[0].indices.size(), n / 3);
+    double worst = 0;  // the output vertices' distance to the true circle
+    for (const Point& q : x->curves[0].points) worst = std::max(worst, std::abs(std::hypot(q.x, q.y) - 1));
+    EXPECT_LT(worst, 6 * h);
+  }
+  // Passes ~ the largest neighbourhood reached: REF's rule grows an end to ~9,000 neighbours.
+  EXPECT_GT(r_ref.stats.passes, 5000u);
+  EXPECT_LE(r.stats.passes, 1024u + 100u);
+}
+
 TEST(FitConnect, OpenQuarterArcStaysOpenWithBothEndsFound) {
   const std::size_t n = 60;
   const auto arc_points = arc(n, 1.0, 0.0, std::numbers::pi / 2);

@@ -25,6 +25,7 @@ struct ReconstructArgs {
   bool details = false;
   bool quiet = false;
   bool progress = false;
+  bool ref_open_ends = false;
   std::uint64_t max_points = Options{}.max_points;
   std::uint64_t max_work = 0;
   std::uint64_t max_passes = Options{}.max_passes;
@@ -74,6 +75,7 @@ int run(const ReconstructArgs& a) {
   options.max_operations = a.max_work;
   options.max_passes = a.max_passes;
   options.threads = a.threads;
+  options.bound_open_ends = !a.ref_open_ends;
   // Progress on standard error (share of samples settled), for long runs: when stderr is a
   // terminal, or forced with --progress. The line is cleared when the run ends.
   const bool show_progress = !a.quiet && (a.progress || isatty(fileno(stderr)));
@@ -179,6 +181,11 @@ Action add_reconstruct_command(CLI::App& app) {
                   "summary then says so; default 99999, REF's cap). Open curves need about one "
                   "pass per sample. Example: --max-passes 200000")
       ->check(CLI::PositiveNumber);
+  sub->add_flag("--ref-open-ends", args->ref_open_ends,
+               "Let open curve ends grow until their neighbourhood holds the whole input, as the "
+               "authors' program does, instead of stopping them at 1,024 neighbours and clearing "
+               "what blocks them (noise loops, termini out of reach). For comparisons with REF; "
+               "the same result on the paper's data, much slower on large noisy inputs.");
   sub->add_option("--threads", args->threads,
                   "Worker threads for the parallel stages; 0 = all cores (default). The result "
                   "does not depend on it.");

@@ -201,19 +201,28 @@ bool bypassed_by_curve(const ConnectState& st, std::uint32_t p) {
 }
 
 /// Local exhaustion (a documented deviation from REF, for speed; ALGORITHM.md §7.2): a pending
-/// point without links whose neighbourhood is settled and has grown to kGrowthFactor times the
-/// largest fitted neighbourhood among its curve neighbours (plus kGrowthSlack) is treated as
-/// exhausted. Points with a link are left alone: their growth purges inconsistent pieces (F6),
-/// which is how REF closes gaps in noisy curves. REF grows open ends,
-/// gap ends and outliers to the whole input (Θ(N) visits each) before applying D1-D3; the paper
-/// relates hole size to "the captured feature size, represented by the size of the local
-/// neighborhood fit" (§4.2), which is what the bound measures.
+/// point whose neighbourhood is settled and has grown to kGrowthFactor times the largest fitted
+/// neighbourhood among its curve neighbours (plus kGrowthSlack) is treated as exhausted. REF grows
+/// open ends, gap ends and outliers to the whole input (Θ(N) visits each) before applying D1-D3;
+/// the paper relates hole size to "the captured feature size, represented by the size of the
+/// local neighborhood fit" (§4.2), which is what the bound measures.
+/// A linked open end (CONFORMING, one link) is bounded too, but never below kOpenEndGrowthFloor:
+/// its growth purges inconsistent pieces (F6), which is how REF closes gaps in noisy curves, and
+/// on the paper's data such ends grow to 579 neighbours (bot) and still end on the curve. A bounded
+/// end first tries to clear what blocks it (unblock_open_end(), features.h).
 constexpr std::size_t kGrowthFactor = 8;
 constexpr std::size_t kGrowthSlack = 32;
 
-bool locally_exhausted(const ConnectState& st, std::uint32_t p) {
+bool locally_exhausted(ConnectState& st, std::uint32_t p) {
   const State sp = st.state[p];
-  if ((sp != State::conforming && sp != State::nonconforming) || st.degree(p) > 0) return false;
+  if (sp != State::conforming && sp != State::nonconforming) return false;
+  const int links = st.degree(p);
+  if (links > 0 && !(st.bound_open_ends && sp == State::conforming && links == 1)) return false;
+  // A terminus woken by a blocked open end grows until that end is in its K.
+  if (const auto it = st.woken_by.find(p); it != st.woken_by.end()) {
+    if (!holds_in_knn(st, p, it->second)) return false;
+    st.woken_by.erase(it);
+  }
   const PointFit& f = st.fit[p];
   if (!f.exists()) return false;
   std::size_t feature = 0;
@@ -222,7 +231,9 @@ bool locally_exhausted(const ConnectState& st, std::uint32_t p) {
     if (st.state[q] != State::removed) feature = std::max(feature, st.fit[q].size());
   }
   // Among removed points only there is no feature to measure against: keep growing.
-  return feature > 0 && st.knn[p].size() >= kGrowthFactor * feature + kGrowthSlack;
+  const std::size_t floor = links > 0 ? kOpenEndGrowthFloor : 0;
+  return feature > 0 &&
+         st.knn[p].size() >= std::max(floor, kGrowthFactor * feature + kGrowthSlack);
 }
 
 /// I: propagate Q — unlink every linked referrer of an affected point that became inconsistent.
@@ -274,6 +285,16 @@ int ConnectState::side_in(std::uint32_t owner, std::uint32_t q) const {
   if (dq < dl * (1.0 - 1e-9)) return outward_key(f.circle, o, points[q]) < 0.0 ? 0 : 1;
   if (dq > dl * (1.0 + 1e-9)) return -1;
   return f.side_of(q);
+}
+
+bool holds_in_knn(const ConnectState& st, std::uint32_t p, std::uint32_t q) {
+  const auto list = st.knn[p].list();
+  if (list.empty() || q == p) return false;
+  const Point o = st.points[p];
+  const double dq = squared_distance(o, st.points[q]), dl = squared_distance(o, st.points[list.back()]);
+  if (dq < dl * (1.0 - 1e-9)) return true;
+  if (dq > dl * (1.0 + 1e-9)) return false;
+  return std::find(list.begin(), list.end(), q) != list.end();  // a near-tie: search
 }
 
 void ConnectState::set_state(std::uint32_t p, State s) {
@@ -382,8 +403,9 @@ void visit(ConnectState& st, std::uint32_t p) {
   // not copied) for E and J; K(p) is not restored.
   GrowingNeighbors& knn = st.knn[p];
   const std::size_t before = knn.size();
-  const bool grows =
-      old == State::unvisited || (!knn.exhausted(st.index) && !locally_exhausted(st, p));
+  const bool exhausted = old != State::unvisited && knn.exhausted(st.index);
+  const bool locally = old != State::unvisited && !exhausted && locally_exhausted(st, p);
+  const bool grows = !exhausted && !locally;
   // The fit made ahead for this K(p), if any (withdrawn before K(p) changes; pass_fits.h).
   std::optional<PointFit> ready;
   if (st.ahead) ready = st.ahead->claim(p, !grows ? 0 : old == State::unvisited ? 2 : before + 1);
@@ -406,7 +428,9 @@ void visit(ConnectState& st, std::uint32_t p) {
   st.counters.operations += st.fit[p].size();
 
   if (!grew) {
-    settle_exhausted(st, p);  // D
+    // A bounded open end first clears what blocks it and stays pending; otherwise D.
+    if (locally && st.degree(p) == 1 && unblock_open_end(st, p)) st.changed = true;
+    else settle_exhausted(st, p);  // D
   } else if (candidate_partner != kNone) {
     terminus_by_inconsistency(st, p, candidate_partner, previous);  // E
   }

@@ -9,6 +9,7 @@
 #include <functional>
 #include <memory>
 #include <stdexcept>
+#include <unordered_map>
 #include <vector>
 
 #include "core/curves.h"
@@ -167,6 +168,11 @@ struct ConnectState {
 
   std::span<const std::uint32_t> rank;  ///< internal index -> the index whose order counts
   PassFits* ahead = nullptr;  ///< fits made ahead on a helper thread (pass_fits.h), if any
+  /// Options::bound_open_ends: linked open ends stop growing at kOpenEndGrowthFloor and more.
+  bool bound_open_ends = true;
+  /// Termini woken by a blocked open end (unblock_open_end()), each with that end: they grow at
+  /// least until the end is in their K (rare, hence a map).
+  std::unordered_map<std::uint32_t, std::uint32_t> woken_by;
 
   [[nodiscard]] std::size_t size() const { return state.size(); }
   /// The position of p in index order (ties in the rules go by it).
@@ -190,6 +196,12 @@ struct ConnectState {
     return links[p][0] == kNone ? 0 : links[p][1] == kNone ? 1 : -1;
   }
 };
+
+/// The smallest K a linked open end is bounded at (connect.cpp, locally_exhausted()).
+inline constexpr std::size_t kOpenEndGrowthFloor = 1024;
+
+/// True when q is in K(p), i.e. no farther from p than the last of K(p).
+bool holds_in_knn(const ConnectState& st, std::uint32_t p, std::uint32_t q);
 
 /// UnlinkOne (§5.5): clears slot i of p at both ends, demotes the former partner, adds p to Q.
 void unlink_one(ConnectState& st, std::uint32_t p, int i);

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
+#include "core/circle_fit.h"
 #include "core/geometry.h"
 
 namespace fitconnect::detail {
@@ -114,6 +116,66 @@ void settle_exhausted(ConnectState& st, std::uint32_t p) {
   // D3: an isolated outlier, or a conforming point that never found a partner.
   if (st.degree(p) > 0) unlink_all(st, p);
   st.set_state(p, State::removed);
+}
+
+bool unblock_open_end(ConnectState& st, std::uint32_t p) {
+  const PointFit& f = st.fit[p];
+  const std::uint32_t partner = st.links[p][0] != kNone ? st.links[p][0] : st.links[p][1];
+  int linked = st.side_in(p, partner);
+  if (linked < 0) linked = st.slot_of(p, partner);
+  const int free_side = 1 - linked;
+  const auto free_list = f.side[free_side];
+
+  // Noise loops. e(p) over the fit, p included (§6.5).
+  thread_local std::vector<std::uint32_t> fitted, loop, noise;
+  fitted.assign(f.side.all().begin(), f.side.all().end());
+  fitted.push_back(p);
+  const double band = 2.0 * residuals(f.circle, st.points, fitted).max_abs;
+  noise.clear();
+  const std::uint32_t walked = st.chain_marks.fresh();
+  for (std::uint32_t q : free_list) {
+    if (st.state[q] != State::curve || st.chain_marks.has(q, walked)) continue;
+    // Walk one way from q while on the free side; a loop comes back to q. Every point is walked
+    // once: a walk that meets an earlier walk's point is not on a loop through q.
+    loop.assign(1, q);
+    st.chain_marks.stamp[q] = walked;
+    std::uint32_t prev = q, cur = st.links[q][0];
+    bool closed = false;
+    while (cur != kNone && st.side_in(p, cur) == free_side) {
+      if (cur == q) {
+        closed = true;
+        break;
+      }
+      if (st.chain_marks.has(cur, walked)) break;
+      st.chain_marks.stamp[cur] = walked;
+      loop.push_back(cur);
+      const std::uint32_t next = other_partner(st, cur, prev);
+      prev = cur;
+      cur = next;
+    }
+    if (!closed) continue;
+    Point lo = st.points[q], hi = lo;
+    for (std::uint32_t x : loop) {
+      lo = {std::min(lo.x, st.points[x].x), std::min(lo.y, st.points[x].y)};
+      hi = {std::max(hi.x, st.points[x].x), std::max(hi.y, st.points[x].y)};
+    }
+    if (distance(lo, hi) <= band) noise.insert(noise.end(), loop.begin(), loop.end());
+  }
+  for (std::uint32_t x : noise)
+    if (st.degree(x) > 0) unlink_all(st, x);
+
+  // Termini that cannot reach p.
+  bool woke = false;
+  for (std::uint32_t t : free_list) {
+    if (st.state[t] != State::terminus || st.side_in(t, p) >= 0) continue;
+    const bool reaches = holds_in_knn(st, t, p);
+    // A terminus already holding p in K past the bound would be settled again at once.
+    if (reaches && st.knn[t].size() >= kOpenEndGrowthFloor) continue;
+    if (!reaches) st.woken_by[t] = p;
+    st.set_state(t, State::conforming);
+    woke = true;
+  }
+  return !noise.empty() || woke;
 }
 
 bool segments_intersect(Point a, Point b, Point c, Point d) {

@@ -21,6 +21,16 @@ bool terminus_by_inconsistency(ConnectState& st, std::uint32_t p, std::uint32_t 
 /// Rules D1-D3 for a p whose K(p) already holds every other sample.
 void settle_exhausted(ConnectState& st, std::uint32_t p);
 
+/// A linked open end p whose growth was stopped by the bound on open ends (connect.cpp) clears
+/// what keeps its free side blocked, before D1 may make it a TERMINUS (a deviation from REF,
+/// docs/algorithm.md "Blocked open ends"). Both blockers come from noise:
+///  * a closed loop of curve points lying wholly on p's free side that fits inside p's noise band
+///    (bounding box diagonal <= 2 e(p)) is noise, not a curve: it is unlinked;
+///  * a TERMINUS on the free side whose fit does not reach p cannot accept p: it is woken
+///    (CONFORMING again) and grows until p is in its K, so that REF's own rules can link the two.
+/// Returns true if anything changed (p then stays pending).
+bool unblock_open_end(ConnectState& st, std::uint32_t p);
+
 /// §6.2: a NONCONFORMING p between exactly two open curve runs meeting at <= 60 degrees, with
 /// no crossing, becomes a CORNER linked to both runs. Returns true if it did.
 bool try_sharp_corner(ConnectState& st, std::uint32_t p);

@@ -61,6 +61,7 @@ Connection run_fitconnect(const NeighborIndex& index, const SpatialOrder& order,
   auto schedule = make_schedule(options.schedule, n, options.max_passes, order.rank, order.unrank);
   auto t = Clock::now();
   ConnectState st(index, std::move(schedule), order.rank, order.unrank);
+  st.bound_open_ends = options.bound_open_ends;
   const unsigned threads = resolve_threads(options.threads);
   prefetch_neighbours(st, threads);
   stats.phases.neighbours += lap(t);
