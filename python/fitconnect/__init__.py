@@ -126,6 +126,7 @@ def reconstruct(
     denoise: bool = True,
     max_work: int = 0,
     max_passes: int = 99999,
+    ref_open_ends: bool = False,
 ) -> Result:
     """Reconstructs the curves through a set of unordered 2D samples.
 
@@ -143,6 +144,10 @@ def reconstruct(
         max_passes: stop the visit loop after this many passes and return what is settled;
             ``stats["pass_cap_hit"]`` then says so. The default is REF's cap; an open curve of n
             samples needs about n passes.
+        ref_open_ends: let open curve ends grow until their neighbourhood holds the whole input,
+            as the authors' program does, instead of stopping them at 1,024 neighbours and
+            clearing what blocks them (noise loops, termini out of reach). For comparisons with
+            REF: the same result on the paper's data, much slower on large noisy inputs.
 
     Returns:
         A Result: ``curves`` (list of Curve), per-sample arrays (``sample_class``, ``noise``,
@@ -170,8 +175,15 @@ def reconstruct(
         raise TypeError(f"max_passes must be an int, got {type(max_passes).__name__}")
     if max_passes < 1:
         raise ValueError(f"max_passes must be >= 1, got {max_passes}")
+    if not isinstance(ref_open_ends, (bool, np.bool_)):
+        raise TypeError(f"ref_open_ends must be a bool, got {type(ref_open_ends).__name__}")
     return _core.reconstruct(
-        _as_points(points), method, bool(denoise), int(max_work), int(max_passes)
+        _as_points(points),
+        method,
+        bool(denoise),
+        int(max_work),
+        int(max_passes),
+        bool(ref_open_ends),
     )
 
 

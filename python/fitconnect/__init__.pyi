@@ -35,6 +35,7 @@ def reconstruct(
     denoise: bool = True,
     max_work: int = 0,
     max_passes: int = 99999,
+    ref_open_ends: bool = False,
 ) -> Result:
     """Reconstructs the curves through a set of unordered 2D samples ((N, 2) array-like)."""
 

@@ -80,6 +80,7 @@ def reconstruct(
     denoise: bool,
     max_work: int = 0,
     max_passes: int = 99999,
+    ref_open_ends: bool = False,
 ) -> Result:
     """Unchecked core call: points must be C-contiguous float64 of shape (N, 2)."""
 

@@ -84,7 +84,14 @@ def test_package_stub_covers_all_exports():
 
 def test_reconstruct_signature_is_keyword_only_after_points():
     sig = inspect.signature(fitconnect.reconstruct)
-    assert list(sig.parameters) == ["points", "method", "denoise", "max_work", "max_passes"]
+    assert list(sig.parameters) == [
+        "points",
+        "method",
+        "denoise",
+        "max_work",
+        "max_passes",
+        "ref_open_ends",
+    ]
     assert sig.parameters["method"].kind is inspect.Parameter.KEYWORD_ONLY
     assert sig.parameters["max_work"].kind is inspect.Parameter.KEYWORD_ONLY
     assert sig.parameters["method"].default == "fitconnect"

@@ -291,6 +291,19 @@ def test_max_work_stops_with_a_clear_runtime_error():
         fitconnect.reconstruct(points, max_work=-1)
 
 
+def test_ref_open_ends_is_the_same_on_small_inputs_and_type_checked():
+    # The bound on open ends starts at 1,024 neighbours: a 300-point arc never reaches it, so
+    # REF's rule gives the same curves (the open arc's ends grow to the whole input either way).
+    t = np.linspace(0.0, 2.0, 300)
+    points = np.column_stack([np.cos(t), np.sin(t)])
+    ours = fitconnect.reconstruct(points)
+    ref = fitconnect.reconstruct(points, ref_open_ends=True)
+    assert [c.indices.tolist() for c in ref.curves] == [c.indices.tolist() for c in ours.curves]
+    assert ref.stats["passes"] == ours.stats["passes"]
+    with pytest.raises(TypeError, match="ref_open_ends must be a bool"):
+        fitconnect.reconstruct(points, ref_open_ends=1)
+
+
 def test_max_passes_stops_the_loop_and_says_so():
     rng = np.random.default_rng(3)
     points = circle(300) + rng.uniform(-0.03, 0.03, size=(300, 2))  # noisy: several passes
