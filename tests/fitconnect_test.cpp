@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <random>
 #include <set>
 #include <utility>
 
@@ -90,6 +91,32 @@ TEST(FitConnect, BlockedOpenEndsStopGrowingAndTheCircleStillCloses) {
   }
   // Passes ~ the largest neighbourhood reached: REF's rule grows an end to ~9,000 neighbours.
   EXPECT_GT(r_ref.stats.passes, 5000u);
+  EXPECT_LE(r.stats.passes, 1024u + 100u);
+}
+
+// An open spiral (two turns) with 1 % outliers: REF's rule grows the open ends and the outliers
+// that cannot settle to the whole input (about one pass per sample); bounded, no point grows much
+// past 1,024 neighbours, and the curves are REF's.
+TEST(FitConnect, OpenEndsAndOutliersStopGrowingWithTheSameCurves) {
+  const std::size_t n = 5000;
+  std::mt19937_64 rng(3);
+  std::vector<Point> pts;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = 1.0 + 4.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(n);
+    pts.push_back({t * std::cos(t), t * std::sin(t)});
+  }
+  for (std::size_t i = 0; i < n / 100; ++i)
+    pts.push_back({-14 + 28 * uniform01(rng), -14 + 28 * uniform01(rng)});
+  std::shuffle(pts.begin(), pts.end(), rng);
+  Options bounded, ref;
+  ref.bound_open_ends = false;
+  const Result r = reconstruct(pts, bounded), r_ref = reconstruct(pts, ref);
+  ASSERT_EQ(check_manifold(r, pts.size()), "");
+  ASSERT_EQ(check_manifold(r_ref, pts.size()), "");
+  EXPECT_EQ(edges(r), edges(r_ref));
+  ASSERT_FALSE(r.curves.empty());
+  for (const Curve& c : r.curves) EXPECT_FALSE(c.closed);
+  EXPECT_GT(r_ref.stats.passes, n);
   EXPECT_LE(r.stats.passes, 1024u + 100u);
 }
 

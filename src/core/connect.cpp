@@ -227,13 +227,25 @@ bool locally_exhausted(ConnectState& st, std::uint32_t p) {
   if (!f.exists()) return false;
   std::size_t feature = 0;
   for (std::uint32_t q : f.side.all()) {
-    if (is_pending(st.state[q])) return false;
-    if (st.state[q] != State::removed) feature = std::max(feature, st.fit[q].size());
+    if (is_pending(st.state[q])) {
+      // A pending neighbour that has grown past the open-end floor itself is stuck as well:
+      // waiting for it would let both grow to the whole input (two ends facing each other).
+      if (st.bound_open_ends && st.knn[q].size() >= kOpenEndGrowthFloor) continue;
+      return false;
+    }
+    if (st.state[q] == State::removed) continue;
+    // A fit past the floor belongs to an end or outlier that grew itself, not to a feature of
+    // the curve: it would let p grow eight times as far.
+    const std::size_t size = st.fit[q].size();
+    feature = std::max(feature, size < kOpenEndGrowthFloor || !st.bound_open_ends ? size : 1);
   }
   // Among removed points only there is no feature to measure against: keep growing.
-  const std::size_t floor = links > 0 ? kOpenEndGrowthFloor : 0;
-  return feature > 0 &&
-         st.knn[p].size() >= std::max(floor, kGrowthFactor * feature + kGrowthSlack);
+  if (feature == 0) return false;
+  // A linked end: the floor alone (its neighbours' fits are often other ends that grew, so
+  // 8 x feature would let it run on to several thousand).
+  if (links > 0) return st.knn[p].size() >= kOpenEndGrowthFloor;
+  const std::size_t bound = kGrowthFactor * feature + kGrowthSlack;
+  return st.knn[p].size() >= (st.bound_open_ends ? std::min(bound, kOpenEndGrowthFloor) : bound);
 }
 
 /// I: propagate Q — unlink every linked referrer of an affected point that became inconsistent.
@@ -430,7 +442,7 @@ void visit(ConnectState& st, std::uint32_t p) {
   if (!grew) {
     // A bounded open end first clears what blocks it and stays pending; otherwise D.
     if (locally && st.degree(p) == 1 && unblock_open_end(st, p)) st.changed = true;
-    else settle_exhausted(st, p);  // D
+    else settle_exhausted(st, p, locally);  // D
   } else if (candidate_partner != kNone) {
     terminus_by_inconsistency(st, p, candidate_partner, previous);  // E
   }

@@ -93,7 +93,7 @@ std::uint32_t one_sided_partner(const ConnectState& st, std::uint32_t p, int ne)
 
 }  // namespace
 
-void settle_exhausted(ConnectState& st, std::uint32_t p) {
+void settle_exhausted(ConnectState& st, std::uint32_t p, bool locally) {
   const PointFit& f = st.fit[p];
   if (st.state[p] == State::conforming && st.degree(p) == 1) {
     attach_open_end(st, p);  // D1
@@ -110,8 +110,10 @@ void settle_exhausted(ConnectState& st, std::uint32_t p) {
       st.affected.insert(p);
       st.affected.insert(y);
     }
-    // Otherwise p stays pending (REF); the loop stops once a whole pass changes nothing.
-    return;
+    // Otherwise p stays pending (REF); the loop stops once a whole pass changes nothing. Stopped
+    // by the bound (connect.cpp) instead, it would stay pending for good and keep its neighbours
+    // from settling: it is an outlier (D3).
+    if (st.state[p] != State::nonconforming || !locally || !st.bound_open_ends) return;
   }
   // D3: an isolated outlier, or a conforming point that never found a partner.
   if (st.degree(p) > 0) unlink_all(st, p);

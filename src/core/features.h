@@ -18,8 +18,9 @@ std::uint32_t terminus_candidate(const ConnectState& st, std::uint32_t p);
 bool terminus_by_inconsistency(ConnectState& st, std::uint32_t p, std::uint32_t partner,
                                const PointFit& previous);
 
-/// Rules D1-D3 for a p whose K(p) already holds every other sample.
-void settle_exhausted(ConnectState& st, std::uint32_t p);
+/// Rules D1-D3 for a p whose K(p) already holds every other sample, or (`locally`) whose growth
+/// was stopped by the bound on growth (connect.cpp).
+void settle_exhausted(ConnectState& st, std::uint32_t p, bool locally = false);
 
 /// A linked open end p whose growth was stopped by the bound on open ends (connect.cpp) clears
 /// what keeps its free side blocked, before D1 may make it a TERMINUS (a deviation from REF,
