@@ -63,8 +63,8 @@ void print_summary(std::ostream& out, const Result& r, std::size_t n_points) {
   out << '\n';
   if (r.stats.pass_cap_hit)
     out << "  note: stopped at the pass limit (" << plural(r.stats.passes, "pass")
-        << ", --max-passes): the result is partial; an open curve of n samples needs about n "
-           "passes\n";
+        << ", --max-passes): the result is partial; raise --max-passes (with --ref-open-ends an "
+           "open curve of n samples needs about n passes)\n";
 }
 
 int run(const ReconstructArgs& a) {
@@ -178,8 +178,8 @@ Action add_reconstruct_command(CLI::App& app) {
                   "grids or filled areas. Example: --max-work 1000000000");
   sub->add_option("--max-passes", args->max_passes,
                   "Stop the visit loop after this many passes and output what is settled (the "
-                  "summary then says so; default 99999, REF's cap). Open curves need about one "
-                  "pass per sample. Example: --max-passes 200000")
+                  "summary then says so; default 99999, REF's cap). With --ref-open-ends, open "
+                  "curves need about one pass per sample. Example: --max-passes 200000")
       ->check(CLI::PositiveNumber);
   sub->add_flag("--ref-open-ends", args->ref_open_ends,
                "Let open curve ends grow until their neighbourhood holds the whole input, as the "

@@ -142,8 +142,8 @@ def reconstruct(
             many points (``stats["operations"]``); 0 (the default) = no limit. Bounds the time on
             inputs that are not curve samples (grids, filled areas).
         max_passes: stop the visit loop after this many passes and return what is settled;
-            ``stats["pass_cap_hit"]`` then says so. The default is REF's cap; an open curve of n
-            samples needs about n passes.
+            ``stats["pass_cap_hit"]`` then says so. The default is REF's cap; with
+            ``ref_open_ends=True`` an open curve of n samples needs about n passes.
         ref_open_ends: let open curve ends grow until their neighbourhood holds the whole input,
             as the authors' program does, instead of stopping them at 1,024 neighbours and
             clearing what blocks them (noise loops, termini out of reach). For comparisons with
