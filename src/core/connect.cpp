@@ -217,11 +217,16 @@ bool locally_exhausted(ConnectState& st, std::uint32_t p) {
   const State sp = st.state[p];
   if (sp != State::conforming && sp != State::nonconforming) return false;
   const int links = st.degree(p);
-  if (links > 0 && !(st.bound_open_ends && sp == State::conforming && links == 1)) return false;
+  if (links > 0) {
+    if (!st.bound_open_ends || sp != State::conforming || links != 1) return false;
+    if (st.knn[p].size() < kOpenEndGrowthFloor) return false;  // the cheap test first
+  }
   // A terminus woken by a blocked open end grows until that end is in its K.
-  if (const auto it = st.woken_by.find(p); it != st.woken_by.end()) {
-    if (!holds_in_knn(st, p, it->second)) return false;
-    st.woken_by.erase(it);
+  if (!st.woken_by.empty()) {
+    if (const auto it = st.woken_by.find(p); it != st.woken_by.end()) {
+      if (!holds_in_knn(st, p, it->second)) return false;
+      st.woken_by.erase(it);
+    }
   }
   const PointFit& f = st.fit[p];
   if (!f.exists()) return false;
