@@ -291,6 +291,22 @@ def test_max_work_stops_with_a_clear_runtime_error():
         fitconnect.reconstruct(points, max_work=-1)
 
 
+def test_ref_open_ends_reaches_the_core():
+    # A dense noisy circle (δ = 3h) where one end is blocked: REF's rule grows it for thousands
+    # of passes, the default bound stops it at 1,024 neighbours; both close the circle.
+    n = 20000
+    h = 2 * np.pi / n
+    rng = np.random.default_rng(2)
+    t, m, a = rng.uniform(0, 2 * np.pi, n), rng.uniform(0, 3 * h, n), rng.uniform(0, 2 * np.pi, n)
+    points = np.column_stack([np.cos(t) + m * np.cos(a), np.sin(t) + m * np.sin(a)])
+    bounded = fitconnect.reconstruct(points)
+    ref = fitconnect.reconstruct(points, ref_open_ends=True)
+    for r in (bounded, ref):
+        assert len(r.curves) == 1 and r.curves[0].closed
+    assert bounded.stats["passes"] <= 1024 + 100
+    assert ref.stats["passes"] > 5000
+
+
 def test_ref_open_ends_is_the_same_on_small_inputs_and_type_checked():
     # The bound on open ends starts at 1,024 neighbours: a 300-point arc never reaches it, so
     # REF's rule gives the same curves (the open arc's ends grow to the whole input either way).
