@@ -241,6 +241,88 @@ TEST(ChainWalk, StopsWhenLeavingTheSideList) {
   EXPECT_TRUE(chain(st, 0, 0, side).empty());
 }
 
+// unblock_open_end() (features.h) on a hand-made state: an open end p on a noisy arc of radius 10,
+// linked on its L0 side; on its free side a closed loop of four curve points and, beyond it, a
+// terminus whose own fit does not reach p.
+struct BlockedEnd {
+  std::vector<Point> pts;
+  std::uint32_t p = 0, a = 1, b = 2, t = 0, u = 0;
+  std::vector<std::uint32_t> loop;
+  explicit BlockedEnd(double loop_side) {
+    auto at = [](double angle, double dr) {
+      return Point{(10 + dr) * std::cos(angle), (10 + dr) * std::sin(angle)};
+    };
+    pts = {at(0, 0), at(-0.01, 0.05), at(-0.02, -0.05)};  // p, its partner a, a's partner b
+    for (int i = 3; i < 8; ++i) pts.push_back(at(-0.01 * i, i % 2 ? 0.05 : -0.05));
+    const Point c = at(0.025, 0);
+    for (Point d : {Point{-1, -1}, Point{1, -1}, Point{1, 1}, Point{-1, 1}}) {
+      loop.push_back(static_cast<std::uint32_t>(pts.size()));
+      pts.push_back({c.x + d.x * loop_side / 2, c.y + d.y * loop_side / 2});
+    }
+    t = static_cast<std::uint32_t>(pts.size());
+    pts.push_back(at(0.05, 0.02));
+    u = t + 1;
+    pts.push_back(at(0.06, -0.02));
+    pts.push_back(at(0.07, 0.02));
+  }
+};
+
+ConnectState blocked_state(const BlockedEnd& e, const NeighborIndex& index) {
+  ConnectState st(index, make_schedule(Schedule::reference, e.pts.size(), 10));
+  st.knn[e.p].grow_to(index, e.p, e.pts.size() - 1);
+  st.fit[e.p] = make_fit(st.points, e.p, st.knn[e.p].list());
+  st.link(e.p, 0, e.a, 1);
+  st.link(e.a, 0, e.b, 1);
+  st.set_state(e.p, State::conforming);
+  st.set_state(e.a, State::curve);
+  st.set_state(e.b, State::terminus);
+  for (std::size_t i = 0; i < e.loop.size(); ++i)
+    st.link(e.loop[i], 1, e.loop[(i + 1) % e.loop.size()], 0);
+  for (std::uint32_t q : e.loop) st.set_state(q, State::curve);
+  st.knn[e.t].grow_to(index, e.t, 2);  // the terminus sees only its far neighbours
+  st.fit[e.t] = make_fit(st.points, e.t, st.knn[e.t].list());
+  st.link(e.t, 1, e.u, 0);
+  st.set_state(e.t, State::terminus);
+  st.set_state(e.u, State::terminus);
+  return st;
+}
+
+TEST(BlockedOpenEnd, ANoiseLoopIsUnlinkedAndAFarTerminusWoken) {
+  const BlockedEnd e(0.02);  // the loop's diagonal, 0.028, is inside the arc's noise band
+  NeighborIndex index(e.pts);
+  ConnectState st = blocked_state(e, index);
+  ASSERT_TRUE(st.fit[e.p].conforming);
+  ASSERT_EQ(st.side_in(e.p, e.a), 0);
+  for (std::uint32_t q : e.loop) ASSERT_EQ(st.side_in(e.p, q), 1);
+  ASSERT_EQ(st.side_in(e.p, e.t), 1);
+  ASSERT_LT(st.side_in(e.t, e.p), 0);
+  EXPECT_TRUE(unblock_open_end(st, e.p));
+  for (std::uint32_t q : e.loop) {
+    EXPECT_EQ(st.degree(q), 0) << q;
+    EXPECT_EQ(st.state[q], State::conforming) << q;
+  }
+  EXPECT_EQ(st.state[e.t], State::conforming);  // woken, keeps its link
+  EXPECT_EQ(st.links[e.t][1], e.u);
+  ASSERT_TRUE(st.woken_by.count(e.t));
+  EXPECT_EQ(st.woken_by.at(e.t), e.p);
+  // p itself is untouched: still one link, still pending.
+  EXPECT_EQ(st.links[e.p][0], e.a);
+  EXPECT_EQ(st.state[e.p], State::conforming);
+  EXPECT_NO_THROW(check_links(st.links, "test"));
+}
+
+TEST(BlockedOpenEnd, ALoopWiderThanTheNoiseBandStays) {
+  const BlockedEnd e(0.3);  // diagonal 0.42: a curve of its own, not noise
+  NeighborIndex index(e.pts);
+  ConnectState st = blocked_state(e, index);
+  st.link(e.t, 0, e.u + 1, 1);  // no terminus to wake either: t and u are curve points now
+  st.set_state(e.t, State::curve);
+  st.set_state(e.u, State::curve);
+  EXPECT_FALSE(unblock_open_end(st, e.p));
+  for (std::uint32_t q : e.loop) EXPECT_EQ(st.degree(q), 2) << q;
+  EXPECT_TRUE(st.woken_by.empty());
+}
+
 TEST(Segments, IntersectionIsAClosedSegmentTest) {
   EXPECT_TRUE(segments_intersect({0, 0}, {2, 2}, {0, 2}, {2, 0}));    // proper crossing
   EXPECT_TRUE(segments_intersect({0, 0}, {2, 0}, {1, 0}, {1, 5}));    // touching counts
