@@ -146,6 +146,10 @@ if(TARGET fitconnect_cli)
   fitconnect_cli_test(cli_pass_limit
     ARGS reconstruct|${D}/noisy_circle.xy|--max-passes|1
     STDOUT "note: stopped at the pass limit \\(1 pass, --max-passes\\): the result is partial")
+  # REF's growth rule: accepted, and the same curves on a small input (no end reaches 1,024).
+  fitconnect_cli_test(cli_ref_open_ends
+    ARGS reconstruct|${D}/noisy_circle.xy|--ref-open-ends
+    STDOUT "1000 points -> 1 curve \\(1 closed, 0 open\\).*curve 0: closed, 179 vertices")
   fitconnect_cli_test(cli_output_in_missing_folder
     ARGS reconstruct|${D}/small_circle.xy|${HNN}|-o|${D}/no_such_folder/out.json CODE 2
     STDERR "folder '.*no_such_folder' does not exist" CHECK "absent|${D}/no_such_folder")
