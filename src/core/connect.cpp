@@ -206,10 +206,10 @@ bool bypassed_by_curve(const ConnectState& st, std::uint32_t p) {
 /// open ends, gap ends and outliers to the whole input (Θ(N) visits each) before applying D1-D3;
 /// the paper relates hole size to "the captured feature size, represented by the size of the
 /// local neighborhood fit" (§4.2), which is what the bound measures.
-/// A linked open end (CONFORMING, one link) is bounded too, but never below kOpenEndGrowthFloor:
-/// its growth purges inconsistent pieces (F6), which is how REF closes gaps in noisy curves, and
-/// on the paper's data such ends grow to 579 neighbours (bot) and still end on the curve. A bounded
-/// end first tries to clear what blocks it (unblock_open_end(), features.h).
+/// A linked open end (CONFORMING, one link) is bounded too, at kOpenEndGrowthFloor: its growth
+/// purges inconsistent pieces (F6), which is how REF closes gaps in noisy curves, and on the
+/// paper's data such ends grow to 445 neighbours (fish; unlinked points to 578, bot) and still end
+/// on the curve. A bounded end first tries to clear what blocks it (unblock_open_end(), features.h).
 constexpr std::size_t kGrowthFactor = 8;
 constexpr std::size_t kGrowthSlack = 32;
 
@@ -246,9 +246,9 @@ bool locally_exhausted(ConnectState& st, std::uint32_t p) {
   }
   // Among removed points only there is no feature to measure against: keep growing.
   if (feature == 0) return false;
-  // A linked end: the floor alone (its neighbours' fits are often other ends that grew, so
-  // 8 x feature would let it run on to several thousand).
-  if (links > 0) return st.knn[p].size() >= kOpenEndGrowthFloor;
+  // A linked end: the floor alone, checked above (its neighbours' fits are often other ends that
+  // grew, so 8 x feature would let it run on to several thousand).
+  if (links > 0) return true;
   const std::size_t bound = kGrowthFactor * feature + kGrowthSlack;
   return st.knn[p].size() >= (st.bound_open_ends ? std::min(bound, kOpenEndGrowthFloor) : bound);
 }
