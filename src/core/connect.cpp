@@ -289,29 +289,36 @@ ConnectState::ConnectState(const NeighborIndex& idx, std::unique_ptr<VisitSchedu
   chain_marks.stamp.assign(idx.size(), 0);
 }
 
+namespace {
+
+/// Is q within a neighbour list of o that is sorted by distance and ends at `last`? By distance:
+/// 1 (nearer), 0 (farther), or -1 for a near-tie, where the list's order also depends on the tie
+/// rule and on how the tree rounded, so only a search of the list can tell.
+int within_by_distance(Point o, Point q, Point last) {
+  const double dq = squared_distance(o, q), dl = squared_distance(o, last);
+  if (dq < dl * (1.0 - 1e-9)) return 1;
+  if (dq > dl * (1.0 + 1e-9)) return 0;
+  return -1;
+}
+
+}  // namespace
+
 int ConnectState::side_in(std::uint32_t owner, std::uint32_t q) const {
   const PointFit& f = fit[owner];
   const std::size_t m = f.size() - 1;  // fitted neighbours: K(owner)[0, m)
   if (m == 0 || q == owner) return -1;
   const std::uint32_t last = knn[owner][m - 1];
   const Point o = points[owner];
-  if (q == last) return outward_key(f.circle, o, points[q]) < 0.0 ? 0 : 1;
-  const double dq = squared_distance(o, points[q]), dl = squared_distance(o, points[last]);
-  // Clear cases by distance; a near-tie (where K(p)'s order also depends on the tie rule and on
-  // how the tree rounded) is settled by searching the lists.
-  if (dq < dl * (1.0 - 1e-9)) return outward_key(f.circle, o, points[q]) < 0.0 ? 0 : 1;
-  if (dq > dl * (1.0 + 1e-9)) return -1;
-  return f.side_of(q);
+  const int within = q == last ? 1 : within_by_distance(o, points[q], points[last]);
+  if (within < 0) return f.side_of(q);
+  return within == 0 ? -1 : outward_key(f.circle, o, points[q]) < 0.0 ? 0 : 1;
 }
 
 bool holds_in_knn(const ConnectState& st, std::uint32_t p, std::uint32_t q) {
   const auto list = st.knn[p].list();
   if (list.empty() || q == p) return false;
-  const Point o = st.points[p];
-  const double dq = squared_distance(o, st.points[q]), dl = squared_distance(o, st.points[list.back()]);
-  if (dq < dl * (1.0 - 1e-9)) return true;
-  if (dq > dl * (1.0 + 1e-9)) return false;
-  return std::find(list.begin(), list.end(), q) != list.end();  // a near-tie: search
+  const int within = within_by_distance(st.points[p], st.points[q], st.points[list.back()]);
+  return within < 0 ? std::find(list.begin(), list.end(), q) != list.end() : within == 1;
 }
 
 void ConnectState::set_state(std::uint32_t p, State s) {
