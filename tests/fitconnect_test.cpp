@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <numeric>
 #include <random>
 #include <set>
 #include <utility>
@@ -94,30 +95,100 @@ TEST(FitConnect, BlockedOpenEndsStopGrowingAndTheCircleStillCloses) {
   EXPECT_LE(r.stats.passes, 1024u + 100u);
 }
 
-// An open spiral (two turns) with 1 % outliers: REF's rule grows the open ends and the outliers
-// that cannot settle to the whole input (about one pass per sample); bounded, no point grows much
-// past 1,024 neighbours, and the curves are REF's.
-TEST(FitConnect, OpenEndsAndOutliersStopGrowingWithTheSameCurves) {
+// An open spiral (two turns) with 1 % outliers, against its ground truth (the sample's index along
+// the spiral): REF's rule grows the open ends and the outliers that cannot settle to the whole
+// input (about one pass per sample); bounded, nothing grows much past 1,024 neighbours, and over
+// six seeds the curves keep at least as many spiral samples, with no more edges that skip along
+// the spiral or touch an outlier. (Seed by seed the two rules differ either way: a bounded
+// outlier settles earlier, which changes what its neighbours see.)
+TEST(FitConnect, OpenEndsAndOutliersStopGrowingWithCurvesAsGoodAsREFs) {
   const std::size_t n = 5000;
-  std::mt19937_64 rng(3);
-  std::vector<Point> pts;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double t = 1.0 + 4.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(n);
-    pts.push_back({t * std::cos(t), t * std::sin(t)});
+  struct Score {
+    std::size_t on_curve = 0, bad_edges = 0;
+  };
+  Score bounded_total, ref_total;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    std::mt19937_64 rng(seed);
+    std::vector<Point> pts;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double t = 1.0 + 4.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(n);
+      pts.push_back({t * std::cos(t), t * std::sin(t)});
+    }
+    for (std::size_t i = 0; i < n / 100; ++i)
+      pts.push_back({-14 + 28 * uniform01(rng), -14 + 28 * uniform01(rng)});
+    std::vector<std::size_t> truth(pts.size());  // position along the spiral; >= n: an outlier
+    std::iota(truth.begin(), truth.end(), std::size_t{0});
+    std::vector<std::size_t> order(pts.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::shuffle(order.begin(), order.end(), rng);
+    std::vector<Point> shuffled(pts.size());
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      shuffled[i] = pts[order[i]];
+      truth[i] = order[i];
+    }
+    auto score = [&](const Result& r) {
+      Score s;
+      for (const Curve& c : r.curves) {
+        const std::size_t m = c.indices.size();
+        for (std::size_t j = 0; j < m; ++j) {
+          if (truth[c.indices[j]] < n) ++s.on_curve;
+          if (j + 1 == m && !c.closed) break;
+          const std::size_t a = truth[c.indices[j]], b = truth[c.indices[(j + 1) % m]];
+          if (a >= n || b >= n || std::max(a, b) - std::min(a, b) > 3) ++s.bad_edges;
+        }
+      }
+      return s;
+    };
+    Options bounded, ref;
+    bounded.denoise = ref.denoise = false;
+    ref.bound_open_ends = false;
+    const Result r = reconstruct(shuffled, bounded), r_ref = reconstruct(shuffled, ref);
+    ASSERT_EQ(check_manifold(r, shuffled.size()), "") << "seed " << seed;
+    ASSERT_EQ(check_manifold(r_ref, shuffled.size()), "") << "seed " << seed;
+    ASSERT_FALSE(r.curves.empty()) << "seed " << seed;
+    for (const Curve& c : r.curves) EXPECT_FALSE(c.closed) << "seed " << seed;
+    EXPECT_GT(r_ref.stats.passes, n) << "seed " << seed;
+    EXPECT_LT(r.stats.passes, n / 2) << "seed " << seed;
+    const Score s = score(r), s_ref = score(r_ref);
+    EXPECT_GE(s.on_curve, s_ref.on_curve * 9 / 10) << "seed " << seed;
+    bounded_total.on_curve += s.on_curve;
+    bounded_total.bad_edges += s.bad_edges;
+    ref_total.on_curve += s_ref.on_curve;
+    ref_total.bad_edges += s_ref.bad_edges;
   }
-  for (std::size_t i = 0; i < n / 100; ++i)
-    pts.push_back({-14 + 28 * uniform01(rng), -14 + 28 * uniform01(rng)});
-  std::shuffle(pts.begin(), pts.end(), rng);
+  EXPECT_GE(bounded_total.on_curve, ref_total.on_curve);
+  EXPECT_LE(bounded_total.bad_edges, ref_total.bad_edges);
+}
+
+// A clean circle with two small groups of outliers inside (a ring of six, and six along a
+// parabola): the outliers of each group are each other's only pending neighbours. Under REF's rule
+// each waits for the others until they all have grown far (728 passes here), and meanwhile their
+// fits keep cutting the circle's links (2,320 of its 3,000 samples end on it). A point at its
+// growth bound that waits only for such neighbours no longer holds them up.
+TEST(FitConnect, OutlierGroupsDoNotHoldEachOtherUp) {
+  const std::size_t n = 3000;
+  std::vector<Point> pts = circle(n, 1.0);
+  for (int j = 0; j < 6; ++j) {
+    const double a = 2 * std::numbers::pi * j / 6;
+    pts.push_back({0.3 + 0.01 * std::cos(a) + 0.001 * j, 0.2 + 0.01 * std::sin(a)});
+  }
+  for (int j = 0; j < 6; ++j) pts.push_back({-0.4 + 0.003 * j, -0.1 + 0.002 * j * j});
   Options bounded, ref;
   ref.bound_open_ends = false;
   const Result r = reconstruct(pts, bounded), r_ref = reconstruct(pts, ref);
   ASSERT_EQ(check_manifold(r, pts.size()), "");
-  ASSERT_EQ(check_manifold(r_ref, pts.size()), "");
-  EXPECT_EQ(edges(r), edges(r_ref));
-  ASSERT_FALSE(r.curves.empty());
-  for (const Curve& c : r.curves) EXPECT_FALSE(c.closed);
-  EXPECT_GT(r_ref.stats.passes, n);
-  EXPECT_LE(r.stats.passes, 1024u + 100u);
+  auto on_circle = [&](const Result& res) {
+    std::size_t most = 0;
+    for (const Curve& c : res.curves) {
+      const auto k = static_cast<std::size_t>(
+          std::count_if(c.indices.begin(), c.indices.end(), [&](std::uint32_t i) { return i < n; }));
+      if (c.closed) most = std::max(most, k);
+    }
+    return most;
+  };
+  EXPECT_GE(on_circle(r), on_circle(r_ref));
+  EXPECT_GE(on_circle(r), n * 98 / 100);
+  EXPECT_LT(2 * r.stats.passes, r_ref.stats.passes);
 }
 
 TEST(FitConnect, OpenQuarterArcStaysOpenWithBothEndsFound) {

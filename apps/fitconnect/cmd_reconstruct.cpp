@@ -184,7 +184,8 @@ Action add_reconstruct_command(CLI::App& app) {
   sub->add_flag("--ref-open-ends", args->ref_open_ends,
                "Let open curve ends grow until their neighbourhood holds the whole input, as the "
                "authors' program does, instead of stopping them at 1,024 neighbours and clearing "
-               "what blocks them (noise loops, termini out of reach). For comparisons with REF; "
+               "what blocks them (noise loops, termini out of reach), and let groups of outliers wait "
+               "for each other. For comparisons with REF; "
                "the same result on the paper's data, much slower on large noisy inputs.");
   sub->add_option("--threads", args->threads,
                   "Worker threads for the parallel stages; 0 = all cores (default). The result "

@@ -212,8 +212,10 @@ bool bypassed_by_curve(const ConnectState& st, std::uint32_t p) {
 /// on the curve. A bounded end first tries to clear what blocks it (unblock_open_end(), features.h).
 constexpr std::size_t kGrowthFactor = 8;
 constexpr std::size_t kGrowthSlack = 32;
+constexpr std::size_t kOwnFitGrowthFactor = 32;
 
 bool locally_exhausted(ConnectState& st, std::uint32_t p) {
+  st.waits_at_bound[p] = 0;  // set again below if it still holds
   const State sp = st.state[p];
   if (sp != State::conforming && sp != State::nonconforming) return false;
   const int links = st.degree(p);
@@ -231,12 +233,17 @@ bool locally_exhausted(ConnectState& st, std::uint32_t p) {
   const PointFit& f = st.fit[p];
   if (!f.exists()) return false;
   std::size_t feature = 0;
+  bool blocked = false;
   for (std::uint32_t q : f.side.all()) {
     if (is_pending(st.state[q])) {
       // A pending neighbour that has grown past the open-end floor itself is stuck as well:
       // waiting for it would let both grow to the whole input (two ends facing each other).
       if (st.bound_open_ends && st.knn[q].size() >= kOpenEndGrowthFloor) continue;
-      return false;
+      // Nor does one that is itself at its bound and waits only for its own pending neighbours:
+      // a cluster of outliers would otherwise hold each other up until all reach the floor.
+      if (st.bound_open_ends && st.waits_at_bound[q] && st.degree(q) == 0) continue;
+      blocked = true;
+      continue;
     }
     if (st.state[q] == State::removed) continue;
     // A fit past the floor belongs to an end or outlier that grew itself, not to a feature of
@@ -244,13 +251,26 @@ bool locally_exhausted(ConnectState& st, std::uint32_t p) {
     const std::size_t size = st.fit[q].size();
     feature = std::max(feature, size < kOpenEndGrowthFloor || !st.bound_open_ends ? size : 1);
   }
+  // A point whose larger fits keep failing while K(p) grows (J keeps its last conforming fit),
+  // among removed and pending points only: that fit is the only feature it has. Its own fit is
+  // measured with a wider factor, kOwnFitGrowthFactor (a smaller one, 16, already changes the
+  // paper's Monitor, bot, fish and BUNNY; 32 leaves every shared file as it was).
+  bool own_fit = false;
+  if (feature == 0 && st.bound_open_ends && sp == State::conforming && links == 0 &&
+      f.size() < st.knn[p].size() + 1 && f.size() < kOpenEndGrowthFloor) {
+    feature = f.size();
+    own_fit = true;
+  }
   // Among removed points only there is no feature to measure against: keep growing.
   if (feature == 0) return false;
   // A linked end: the floor alone, checked above (its neighbours' fits are often other ends that
   // grew, so 8 x feature would let it run on to several thousand).
-  if (links > 0) return true;
-  const std::size_t bound = kGrowthFactor * feature + kGrowthSlack;
-  return st.knn[p].size() >= (st.bound_open_ends ? std::min(bound, kOpenEndGrowthFloor) : bound);
+  if (links > 0) return !blocked;
+  const std::size_t bound = (own_fit ? kOwnFitGrowthFactor : kGrowthFactor) * feature + kGrowthSlack;
+  const bool at_bound =
+      st.knn[p].size() >= (st.bound_open_ends ? std::min(bound, kOpenEndGrowthFloor) : bound);
+  if (st.bound_open_ends) st.waits_at_bound[p] = at_bound && blocked;
+  return at_bound && !blocked;
 }
 
 /// I: propagate Q — unlink every linked referrer of an affected point that became inconsistent.
@@ -287,6 +307,7 @@ ConnectState::ConnectState(const NeighborIndex& idx, std::unique_ptr<VisitSchedu
   affected.set_order(order_rank, order_unrank);
   side_marks.stamp.assign(idx.size(), 0);
   chain_marks.stamp.assign(idx.size(), 0);
+  waits_at_bound.assign(idx.size(), 0);
 }
 
 namespace {
@@ -325,6 +346,7 @@ void ConnectState::set_state(std::uint32_t p, State s) {
   if (state[p] == s) return;
   const bool was = is_pending(state[p]);
   state[p] = s;
+  if (!was) waits_at_bound[p] = 0;  // back in U (or still out): judged afresh at its next visit
   // Linked points' lists are walked in order by their partners' rules (F5, F6, blending); a
   // NONCONFORMING fit is left unordered until then (make_fit, SideOrder::if_conforming).
   if (s == State::curve || s == State::terminus || s == State::corner) order_sides(fit[p], points, p);

@@ -173,6 +173,9 @@ struct ConnectState {
   /// Termini woken by a blocked open end (unblock_open_end()), each with that end: they grow at
   /// least until the end is in their K (rare, hence a map).
   std::unordered_map<std::uint32_t, std::uint32_t> woken_by;
+  /// p was at its growth bound at its last visit and stayed pending only because pending
+  /// neighbours were not settled (locally_exhausted()): its neighbours do not wait for it.
+  std::vector<std::uint8_t> waits_at_bound;
 
   [[nodiscard]] std::size_t size() const { return state.size(); }
   /// The position of p in index order (ties in the rules go by it).
