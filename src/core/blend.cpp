@@ -28,7 +28,7 @@ Point own_normal(std::span<const Point> pts, const PointFit& f, std::uint32_t k)
 
 std::vector<Point> blend_positions(std::span<const Point> pts, const std::vector<State>& state,
                                    const Links& links, const std::vector<PointFit>& fit,
-                                   unsigned threads) {
+                                   unsigned threads, std::span<const std::uint32_t> sum_order) {
   const std::size_t n = pts.size();
   std::vector<Point> sum(n, {0.0, 0.0});
   std::vector<double> weight(n, 0.0);
@@ -44,7 +44,7 @@ std::vector<Point> blend_positions(std::span<const Point> pts, const std::vector
   }
   // 2. Every CURVE owner contributes to each sample of its neighbourhood. The intersections are
   // computed in parallel per owner into an owner-major table; they are then added in ascending
-  // owner order, so the sums are bit-identical whatever the thread count (ALGORITHM.md §10).
+  // owner order (sum_order), so the sums are bit-identical whatever the thread count (§10).
   std::vector<std::size_t> offset(n + 1, 0);
   for (std::uint32_t i = 0; i < n; ++i)
     offset[i + 1] = offset[i] + (state[i] == State::curve && fit[i].exists() ? fit[i].size() - 1 : 0);
@@ -113,7 +113,8 @@ std::vector<Point> blend_positions(std::span<const Point> pts, const std::vector
       }
     }
   }, 1024);
-  for (std::uint32_t i = 0; i < n; ++i) {
+  for (std::uint32_t j = 0; j < n; ++j) {
+    const std::uint32_t i = sum_order.empty() ? j : sum_order[j];
     std::size_t at = offset[i];
     if (at == offset[i + 1]) continue;
     for (int s = 0; s < 2; ++s)

@@ -2,6 +2,7 @@
 // to the mean of the points where its normal line meets the circular fits that cover it.
 #pragma once
 
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -16,8 +17,12 @@ namespace fitconnect::detail {
 /// angularly closest to k if both do). Samples no fit reaches keep their raw position.
 /// \param state, links, fit  the final state of the visit loop
 /// \param threads  worker threads; the result is bit-identical for any count
+/// \param sum_order  the owners in the order their contributions are added (empty: index order).
+///   With the samples numbered spatially (spatial_order.h), SpatialOrder::unrank gives the sums
+///   of the work set's numbering bit for bit, while the intersections are computed in memory order.
 std::vector<Point> blend_positions(std::span<const Point> points, const std::vector<State>& state,
                                    const Links& links, const std::vector<PointFit>& fit,
-                                   unsigned threads = 1);
+                                   unsigned threads = 1,
+                                   std::span<const std::uint32_t> sum_order = {});
 
 }  // namespace fitconnect::detail

@@ -39,11 +39,30 @@ struct Connection {
   Links links;
   std::vector<State> state;   // empty for HNN-Crust
   std::vector<PointFit> fit;  // empty for HNN-Crust
+  std::vector<Point> blended;  // §4.4 output positions (work frame); empty unless denoised
+  std::vector<FitResiduals> residuals;  // of each fit over its fitted points (for Sample::noise)
 };
+
+/// The residuals of p's final fit over {p} ∪ L0 ∪ L1 (e(p) of ALGORITHM.md §6.5 and the rms).
+FitResiduals fit_residuals(const PointFit& f, std::span<const Point> points, std::uint32_t p) {
+  const CircleFit& c = f.circle;
+  FitResiduals res;
+  double sum = 0.0;
+  auto add = [&](std::uint32_t q) {
+    const double r = c.residual(points[q]);
+    res.max_abs = std::max(res.max_abs, std::abs(r));
+    sum += r * r;
+  };
+  add(p);
+  for (std::uint32_t q : f.side.all()) add(q);
+  res.rms = std::sqrt(sum / static_cast<double>(f.size()));
+  return res;
+}
 
 /// FitConnect on the internally (spatially) numbered samples; the result in work-set numbering.
 Connection run_fitconnect(const NeighborIndex& index, const SpatialOrder& order,
                           const Options& options, Stats& stats) {
+  auto t = Clock::now();
   Connection out;
   const std::size_t n = index.size();
   if (n < 3) {
@@ -56,10 +75,10 @@ Connection run_fitconnect(const NeighborIndex& index, const SpatialOrder& order,
       out.state = {State::terminus, State::terminus};
     }
     out.fit.resize(n);
+    out.residuals.resize(n);
     return out;
   }
   auto schedule = make_schedule(options.schedule, n, options.max_passes, order.rank, order.unrank);
-  auto t = Clock::now();
   ConnectState st(index, std::move(schedule), order.rank, order.unrank);
   st.bound_open_ends = options.bound_open_ends;
   const unsigned threads = resolve_threads(options.threads);
@@ -84,6 +103,24 @@ Connection run_fitconnect(const NeighborIndex& index, const SpatialOrder& order,
   // 10^6 samples each megabyte first touched costs milliseconds, docs/performance.md).
   std::vector<GrowingNeighbors>().swap(st.knn);
   st.referrers = ReferrerLists(0);
+  if (options.denoise) {
+    // Blending reads every fit's neighbours' fits: in the spatial numbering those sit close in
+    // memory (in the work set's they are scattered when the input order is); the sums are still
+    // made in the work set's order, so the positions are the same bit for bit.
+    lap(t);  // the visit loop's time is booked by the caller
+    const std::vector<Point> blended =
+        blend_positions(st.points, st.state, st.links, st.fit, threads, order.unrank);
+    out.blended.resize(n);
+    for (std::uint32_t i = 0; i < n; ++i) out.blended[order.rank[i]] = blended[i];
+    stats.phases.denoise += lap(t);
+  }
+  // The residuals read every fit's neighbours too: also in the spatial numbering (no allocation
+  // in the loop: it runs on worker threads).
+  out.residuals.resize(n);
+  parallel_for(n, threads, [&](std::size_t begin, std::size_t end) {
+    for (auto i = static_cast<std::uint32_t>(begin); i < end; ++i)
+      if (st.fit[i].exists()) out.residuals[order.rank[i]] = fit_residuals(st.fit[i], st.points, i);
+  });
   out.links = links_to_work(st.links, order);
   out.state.resize(n);
   for (std::uint32_t i = 0; i < n; ++i) {
@@ -115,21 +152,11 @@ double signed_area(const std::vector<std::uint32_t>& cycle, std::span<const Poin
   return 0.5 * a;
 }
 
-void fill_sample_fit(Sample& s, const PointFit& f, std::uint32_t u, const WorkSet& work) {
+void fill_sample_fit(Sample& s, const PointFit& f, const FitResiduals& res, std::uint32_t u,
+                     const WorkSet& work) {
   if (!f.exists()) return;
   const CircleFit& c = f.circle;
   const Point p = work.points[u];
-  // Residuals over {u} ∪ L0 ∪ L1 (no allocation: this runs on worker threads).
-  FitResiduals res;
-  double sum = 0.0;
-  auto add = [&](std::uint32_t q) {
-    const double r = c.residual(work.points[q]);
-    res.max_abs = std::max(res.max_abs, std::abs(r));
-    sum += r * r;
-  };
-  add(u);
-  for (std::uint32_t q : f.side.all()) add(q);
-  res.rms = std::sqrt(sum / static_cast<double>(f.size()));
   s.has_fit = true;
   s.fit_is_line = c.is_line;
   s.fit_center = work.to_original(c.is_line ? c.project(p) : c.center);
@@ -164,14 +191,12 @@ Result reconstruct(std::span<const Point> input, const Options& options) {
     case Method::hnn_crust: conn.links = links_to_work(hnn_crust(index), order); break;
     case Method::fitconnect: conn = run_fitconnect(index, order, options, result.stats); break;
   }
-  // run_fitconnect() booked its k-NN prefetch under neighbours; the rest since the tree is connect.
-  result.stats.phases.connect = lap(t) - (result.stats.phases.neighbours - tree_seconds);
+  // run_fitconnect() booked its k-NN prefetch under neighbours and its blending under denoise; the
+  // rest since the tree is connect.
+  result.stats.phases.connect = lap(t) - (result.stats.phases.neighbours - tree_seconds) -
+                                result.stats.phases.denoise;
   // Output positions in the work frame: blended (§4.4) or the raw samples.
-  const std::vector<Point> positions =
-      options.denoise && !conn.fit.empty() && !conn.state.empty()
-          ? blend_positions(work.points, conn.state, conn.links, conn.fit, threads)
-          : work.points;
-  result.stats.phases.denoise = lap(t);
+  const std::vector<Point>& positions = conn.blended.empty() ? work.points : conn.blended;
   auto chains = extract_chains(conn.links);
 
   // Per-sample data in the caller's indices; duplicates point at their representative.
@@ -184,7 +209,7 @@ Result reconstruct(std::span<const Point> input, const Options& options) {
       const std::uint32_t u = work.unique_of[i];
       const std::uint32_t rep = work.original[u];
       if (rep != i) s.duplicate_of = rep;
-      else if (!conn.fit.empty()) fill_sample_fit(s, conn.fit[u], u, work);
+      else if (!conn.fit.empty()) fill_sample_fit(s, conn.fit[u], conn.residuals[u], u, work);
     }
   });
   result.stats.duplicates = n - work.points.size();
