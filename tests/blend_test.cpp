@@ -3,8 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <algorithm>
+#include <random>
+#include <numeric>
 
 #include "core/blend.h"
+#include "core/geometry.h"
 #include "fitconnect/fitconnect.h"
 #include "fitconnect/io.h"
 #include "fitconnect/metrics.h"
@@ -141,6 +145,68 @@ TEST(Blend, StageOnAnExactCircleKeepsEveryVertex) {
     EXPECT_NEAR(out[i].x, pts[i].x, 1e-12);
     EXPECT_NEAR(out[i].y, pts[i].y, 1e-12);
   }
+}
+
+// reconstruct() blends in its spatial numbering and passes the work set's order as sum_order: the
+// positions must be those of blending in the work set's numbering, bit for bit.
+TEST(Blend, ARenumberingWithItsSumOrderGivesTheSamePositionsBitForBit) {
+  using namespace fitconnect::detail;
+  const auto pts = noisy_circle_at_random_angles(300, 0.02, 5);
+  const auto n = static_cast<std::uint32_t>(pts.size());
+  // Every sample a CURVE vertex fitted to its 8 nearest neighbours (brute force), linked to the
+  // nearest on each side of its fit: overlapping fits, as in a real run.
+  auto fits_of = [&](const std::vector<Point>& p, std::vector<PointFit>& fit, Links& links) {
+    fit.assign(n, PointFit{});
+    links.assign(n, {kNone, kNone});
+    for (std::uint32_t i = 0; i < n; ++i) {
+      std::vector<std::uint32_t> others;
+      for (std::uint32_t j = 0; j < n; ++j)
+        if (j != i) others.push_back(j);
+      std::partial_sort(others.begin(), others.begin() + 8, others.end(), [&](auto a, auto b) {
+        const double da = squared_distance(p[a], p[i]), db = squared_distance(p[b], p[i]);
+        return da < db || (da == db && a < b);
+      });
+      others.resize(8);
+      fit[i] = make_fit(p, i, others);
+      for (int s = 0; s < 2; ++s)
+        if (!fit[i].side[s].empty()) links[i][s] = fit[i].side[s][0];
+    }
+  };
+  std::vector<PointFit> fit;
+  Links links;
+  fits_of(pts, fit, links);
+  const std::vector<State> state(n, State::curve);
+  const auto plain = blend_positions(pts, state, links, fit, 1);
+  // The same samples renumbered at random: new index perm[i] for old index i.
+  std::vector<std::uint32_t> perm(n);
+  std::iota(perm.begin(), perm.end(), 0u);
+  std::shuffle(perm.begin(), perm.end(), std::mt19937_64(11));
+  std::vector<Point> moved(n);
+  for (std::uint32_t i = 0; i < n; ++i) moved[perm[i]] = pts[i];
+  std::vector<PointFit> fit2(n);
+  Links links2(n, {kNone, kNone});
+  for (std::uint32_t i = 0; i < n; ++i) {
+    std::vector<std::uint32_t> neighbours;
+    for (std::uint32_t q : fit[i].side.all()) neighbours.push_back(perm[q]);
+    // make_fit takes K(p) in distance order: recover it from the plain run's fit.
+    std::sort(neighbours.begin(), neighbours.end(), [&](auto a, auto b) {
+      const double da = squared_distance(moved[a], moved[perm[i]]),
+                   db = squared_distance(moved[b], moved[perm[i]]);
+      return da < db;
+    });
+    fit2[perm[i]] = make_fit(moved, perm[i], neighbours);
+    for (int s = 0; s < 2; ++s)
+      links2[perm[i]][s] = links[i][s] == kNone ? kNone : perm[links[i][s]];
+  }
+  // Owners summed in the old numbering's order: old index j is new index perm[j].
+  const auto renumbered = blend_positions(moved, state, links2, fit2, 2, perm);
+  std::size_t moved_count = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    EXPECT_EQ(renumbered[perm[i]].x, plain[i].x) << "sample " << i;
+    EXPECT_EQ(renumbered[perm[i]].y, plain[i].y) << "sample " << i;
+    moved_count += !(plain[i] == pts[i]);
+  }
+  EXPECT_GT(moved_count, n / 2);  // the blend did move the samples
 }
 
 }  // namespace

@@ -44,7 +44,7 @@ std::vector<Point> blend_positions(std::span<const Point> pts, const std::vector
   }
   // 2. Every CURVE owner contributes to each sample of its neighbourhood. The intersections are
   // computed in parallel per owner into an owner-major table; they are then added in ascending
-  // owner order (sum_order), so the sums are bit-identical whatever the thread count (§10).
+  // owner order (sum_order), so the sums are bit-identical whatever the thread count (ALGORITHM.md §10).
   std::vector<std::size_t> offset(n + 1, 0);
   for (std::uint32_t i = 0; i < n; ++i)
     offset[i + 1] = offset[i] + (state[i] == State::curve && fit[i].exists() ? fit[i].size() - 1 : 0);
