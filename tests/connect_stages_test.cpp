@@ -323,6 +323,40 @@ TEST(BlockedOpenEnd, ALoopWiderThanTheNoiseBandStays) {
   EXPECT_TRUE(st.woken_by.empty());
 }
 
+// The growth cap (kGrowthCap): a pending point with nothing but removed points and one pending
+// neighbour in its fit has no feature to measure against and is "not settled", so by the other
+// rules it would grow on; at the cap it stops (and is settled by D), below it, or with REF's rule,
+// it grows by one.
+TEST(GrowthCap, APendingPointStopsGrowingAtTheCap) {
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Point> pts(kGrowthCap + 400);
+  for (Point& q : pts) q = {u(rng), u(rng)};
+  const NeighborIndex index(pts);
+  auto visit_at = [&](std::size_t k, bool bounded) {
+    ConnectState st(index, make_schedule(Schedule::reference, pts.size(), 10));
+    st.bound_open_ends = bounded;
+    const std::uint32_t p = 0;
+    st.knn[p].grow_to(index, p, k);
+    st.fit[p] = make_fit(pts, p, st.knn[p].list());
+    st.set_state(p, st.fit[p].conforming ? State::conforming : State::nonconforming);
+    const std::uint32_t pending = st.knn[p][k / 2];  // stays UNVISITED
+    for (std::uint32_t q = 1; q < pts.size(); ++q)
+      if (q != pending) st.set_state(q, State::removed);
+    visit(st, p);
+    return std::pair{st.knn[p].size(), st.state[p]};
+  };
+  const auto [k_at_cap, s_at_cap] = visit_at(kGrowthCap, true);
+  EXPECT_EQ(k_at_cap, kGrowthCap);
+  EXPECT_FALSE(is_pending(s_at_cap));
+  const auto [k_below, s_below] = visit_at(kGrowthCap - 1, true);
+  EXPECT_EQ(k_below, kGrowthCap);
+  EXPECT_TRUE(is_pending(s_below));
+  const auto [k_ref, s_ref] = visit_at(kGrowthCap, false);
+  EXPECT_EQ(k_ref, kGrowthCap + 1);
+  EXPECT_TRUE(is_pending(s_ref));
+}
+
 TEST(Segments, IntersectionIsAClosedSegmentTest) {
   EXPECT_TRUE(segments_intersect({0, 0}, {2, 2}, {0, 2}, {2, 0}));    // proper crossing
   EXPECT_TRUE(segments_intersect({0, 0}, {2, 0}, {1, 0}, {1, 5}));    // touching counts

@@ -207,4 +207,32 @@ TEST(SyntheticTopology, TJunctionFinishesWithAValidManifold) {
   EXPECT_GE(r.curves.size(), 1u);
 }
 
+// The growth bounds (Options::bound_open_ends: the 1,024 floor, the 2,048 cap, outlier groups that
+// stop waiting for each other) are for inputs larger and noisier than the paper's: on every shared
+// file no neighbourhood comes near the floor, and the curves are exactly those of REF's rule.
+TEST(SharedData, GrowthBoundsNeverChangeTheCurves) {
+  if (!fs::exists(kData / "paper")) GTEST_SKIP() << "shared data not found at " << kData.string();
+  std::size_t files = 0;
+  for (const char* dir : {"paper", "synthetic"}) {
+    for (const auto& entry : fs::directory_iterator(kData / dir)) {
+      if (entry.path().extension() != ".txt") continue;
+      ++files;
+      const auto pts = load(entry.path(), std::string(dir) == "paper");
+      Options ref;
+      ref.bound_open_ends = false;
+      const Result r = reconstruct(pts), r_ref = reconstruct(pts, ref);
+      const std::string name = entry.path().filename().string();
+      EXPECT_LT(r.stats.largest_neighbourhood, 1024u) << name;
+      EXPECT_EQ(r.stats.largest_neighbourhood, r_ref.stats.largest_neighbourhood) << name;
+      EXPECT_EQ(r.stats.operations, r_ref.stats.operations) << name;
+      ASSERT_EQ(r.curves.size(), r_ref.curves.size()) << name;
+      for (std::size_t c = 0; c < r.curves.size(); ++c) {
+        EXPECT_EQ(r.curves[c].indices, r_ref.curves[c].indices) << name << " curve " << c;
+        EXPECT_EQ(r.curves[c].points, r_ref.curves[c].points) << name << " curve " << c;
+      }
+    }
+  }
+  EXPECT_GE(files, 25u);
+}
+
 }  // namespace

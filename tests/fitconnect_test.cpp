@@ -93,6 +93,8 @@ TEST(FitConnect, BlockedOpenEndsStopGrowingAndTheCircleStillCloses) {
   // Passes ~ the largest neighbourhood reached: REF's rule grows an end to ~9,000 neighbours.
   EXPECT_GT(r_ref.stats.passes, 5000u);
   EXPECT_LE(r.stats.passes, 1024u + 100u);
+  EXPECT_LE(r.stats.largest_neighbourhood, 2048u);
+  EXPECT_GT(r_ref.stats.largest_neighbourhood, 5000u);
 }
 
 // An open spiral (two turns) with 1 % outliers, against its ground truth (the sample's index along
@@ -149,6 +151,8 @@ TEST(FitConnect, OpenEndsAndOutliersStopGrowingWithCurvesAsGoodAsREFs) {
     for (const Curve& c : r.curves) EXPECT_FALSE(c.closed) << "seed " << seed;
     EXPECT_GT(r_ref.stats.passes, n) << "seed " << seed;
     EXPECT_LT(r.stats.passes, n / 2) << "seed " << seed;
+    EXPECT_LE(r.stats.largest_neighbourhood, 2048u) << "seed " << seed;
+    EXPECT_GT(r_ref.stats.largest_neighbourhood, n / 2) << "seed " << seed;
     const Score s = score(r), s_ref = score(r_ref);
     EXPECT_GE(s.on_curve, s_ref.on_curve * 9 / 10) << "seed " << seed;
     bounded_total.on_curve += s.on_curve;

@@ -107,6 +107,9 @@ struct Stats {
   std::uint64_t visits = 0;      ///< Visit(p) calls
   std::uint64_t fits = 0;        ///< circle fits computed
   std::uint64_t operations = 0;  ///< sum over visits of 1 + |L0| + |L1|
+  /// The largest neighbourhood K(p) any sample grew to (FitConnect; 0 for HNN-Crust): REF's rule
+  /// lets open ends and outliers grow to the whole input, the default stops every one at 2,048.
+  std::uint64_t largest_neighbourhood = 0;
   bool pass_cap_hit = false;     ///< the loop stopped at Options::max_passes
   std::uint64_t duplicates = 0;  ///< input samples merged into an identical one
   unsigned threads = 1;          ///< threads used

@@ -139,6 +139,7 @@ py::dict stats_dict(const Stats& s) {
   d["visits"] = s.visits;
   d["fits"] = s.fits;
   d["operations"] = s.operations;
+  d["largest_neighbourhood"] = s.largest_neighbourhood;
   d["pass_cap_hit"] = s.pass_cap_hit;
   d["duplicates"] = s.duplicates;
   d["threads"] = s.threads;
@@ -597,7 +598,7 @@ void bind(py::module_& m) {
       .def_property_readonly(
           "stats", [](const PyResult& r) { return stats_dict(r.result.stats); },
           "Counters of the run as a dict: method, seconds, passes, visits, fits, operations "
-          "(the paper's Table 1 column), pass_cap_hit, duplicates, threads, phases (seconds per stage: "
+          "(the paper's Table 1 column), largest_neighbourhood, pass_cap_hit, duplicates, threads, phases (seconds per stage: "
           "prepare, neighbours, connect, denoise, output).")
       .def(
           "to_json",

@@ -217,7 +217,7 @@ def test_stats_is_a_dict_of_counters(method):
     stats = fitconnect.reconstruct(circle(40), method=method).stats
     assert isinstance(stats, dict)
     assert stats["method"] == method
-    for key in ("passes", "visits", "fits", "operations", "duplicates", "threads"):
+    for key in ("passes", "visits", "fits", "operations", "largest_neighbourhood", "duplicates", "threads"):
         assert isinstance(stats[key], int) and stats[key] >= 0, key
     assert isinstance(stats["pass_cap_hit"], bool) and stats["seconds"] >= 0
     phases = stats["phases"]

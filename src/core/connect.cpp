@@ -219,6 +219,13 @@ bool locally_exhausted(ConnectState& st, std::uint32_t p) {
   const State sp = st.state[p];
   if (sp != State::conforming && sp != State::nonconforming) return false;
   const int links = st.degree(p);
+  // At kGrowthCap nothing keeps a pending point growing any more: a neighbourhood that large
+  // nearly always holds some pending point somewhere, so "wait until it is settled" need not end
+  // (two outliers side by side on the spiral of 10^6 grew to 67,637 neighbours).
+  if (st.bound_open_ends && st.knn[p].size() >= kGrowthCap) {
+    st.woken_by.erase(p);
+    return true;
+  }
   if (links > 0) {
     if (!st.bound_open_ends || sp != State::conforming || links != 1) return false;
     if (st.knn[p].size() < kOpenEndGrowthFloor) return false;  // the cheap test first

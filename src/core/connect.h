@@ -202,6 +202,9 @@ struct ConnectState {
 
 /// The smallest K a linked open end is bounded at (connect.cpp, locally_exhausted()).
 inline constexpr std::size_t kOpenEndGrowthFloor = 1024;
+/// No pending point grows past this many neighbours (with Options::bound_open_ends): twice the
+/// floor, 3.5 times the largest neighbourhood on the paper's data (578, bot).
+inline constexpr std::size_t kGrowthCap = 2 * kOpenEndGrowthFloor;
 
 /// True when q is in K(p), i.e. no farther from p than the last of K(p).
 bool holds_in_knn(const ConnectState& st, std::uint32_t p, std::uint32_t q);

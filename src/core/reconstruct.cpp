@@ -4,6 +4,7 @@
 //   order the curves and check the manifold guarantees
 //   §4.4 blend the fits to denoise the output vertices
 //   map everything back to the caller's frame and indices
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -97,6 +98,8 @@ Connection run_fitconnect(const NeighborIndex& index, const SpatialOrder& order,
   stats.visits = st.counters.visits;
   stats.fits = st.counters.fits;
   stats.operations = st.counters.operations;
+  for (const GrowingNeighbors& k : st.knn)
+    stats.largest_neighbourhood = std::max<std::uint64_t>(stats.largest_neighbourhood, k.size());
   stats.pass_cap_hit = st.pending->cap_hit();
   // Back to the work set's numbering. The neighbour lists and R(q) are done with: free them
   // first, and permute the fits in place, so that the peak memory holds one set of fits (at
