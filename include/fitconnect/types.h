@@ -50,9 +50,10 @@ struct Options {
   unsigned threads = 0;  ///< worker threads for the parallel stages; 0 = all cores
   Schedule schedule = Schedule::reference;  ///< visit order of the FitConnect loop
   /// Bound the growth of open curve ends at 1,024 neighbours and clear what blocks them (noise
-  /// loops, termini out of reach; docs/algorithm.md "Blocked open ends"), and keep groups of
-  /// outliers from waiting for each other ("Local exhaustion"). Never reached on the paper's
-  /// data; on large noisy inputs it turns REF's quadratic growth into a linear one.
+  /// loops, termini out of reach; docs/algorithm.md "Blocked open ends"), keep groups of
+  /// outliers from waiting for each other, and stop every pending point at 2,048 ("Local
+  /// exhaustion"). Never reached on the paper's data (Stats::largest_neighbourhood < 1,024
+  /// there); on large noisy inputs it turns REF's quadratic growth into a linear one.
   /// false: REF's rule, ends grow until K holds the whole input (for comparison).
   bool bound_open_ends = true;
   /// Called now and then with the fraction of samples settled (0..1), from the calling thread.
