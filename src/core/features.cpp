@@ -170,6 +170,9 @@ bool unblock_open_end(ConnectState& st, std::uint32_t p) {
   bool woke = false;
   for (std::uint32_t t : free_list) {
     if (st.state[t] != State::terminus || st.side_in(t, p) >= 0) continue;
+    // A terminus at the growth cap cannot grow towards p: woken, it would be settled again at
+    // once, and p would wake it again on its next visit, pass after pass.
+    if (st.knn[t].size() >= kGrowthCap) continue;
     const bool reaches = holds_in_knn(st, t, p);
     // A terminus already holding p in K past the bound would be settled again at once.
     if (reaches && st.knn[t].size() >= kOpenEndGrowthFloor) continue;
