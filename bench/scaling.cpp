@@ -62,12 +62,20 @@ struct Args {
 struct RunReport {
   int ok = 0;  // 1: reconstruct() returned
   double seconds = 0.0;
-  std::uint64_t points = 0, passes = 0, visits = 0, fits = 0;
+  std::uint64_t points = 0, passes = 0, visits = 0, fits = 0, largest_k = 0;
   std::uint64_t curves = 0, closed = 0, on_curves = 0, removed = 0;
   int cap_hit = 0;
   unsigned threads = 0;
   char error[200] = {};
 };
+
+/// Stats::largest_neighbourhood where the library has it (bench/compare.sh compiles this driver
+/// against older revisions too, which lack it), else 0.
+template <class S>
+std::uint64_t largest_neighbourhood(const S& s) {
+  if constexpr (requires { s.largest_neighbourhood; }) return s.largest_neighbourhood;
+  else return 0;
+}
 
 struct Run {
   enum class Outcome { ok, failed, timeout, crashed } outcome = Outcome::ok;
@@ -151,6 +159,7 @@ Args parse_args(int argc, char** argv) {
     r.passes = res.stats.passes;
     r.visits = res.stats.visits;
     r.fits = res.stats.fits;
+    r.largest_k = largest_neighbourhood(res.stats);
     r.cap_hit = res.stats.pass_cap_hit ? 1 : 0;
     r.threads = res.stats.threads;
     r.curves = res.curves.size();
@@ -336,8 +345,8 @@ void print_markdown(const Machine& m, const Args& a, const std::vector<Row>& row
             << ", seed " << a.seed << ", budget " << a.budget << " s, timeout " << a.timeout
             << " s\n\n";
   std::cout << "| case | N | points | time (s) | CPU (s) | runs | peak RSS (MB) | passes | visits | fits | "
-               "curves (closed) | on curves | removed |\n"
-            << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+               "largest K | curves (closed) | on curves | removed |\n"
+            << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const Row& r : rows) {
     std::cout << "| " << r.name << " | " << r.n << " | ";
     if (!r.ok()) {
@@ -350,7 +359,7 @@ void print_markdown(const Machine& m, const Args& a, const std::vector<Row>& row
     std::cout << q.points << " | " << seconds_text(r.median) << " | "
               << seconds_text(r.cpu_median) << " | " << r.runs.size() << " | "
               << fmt("%.0f", r.rss_mb) << " | " << q.passes << (q.cap_hit ? " (cap)" : "") << " | "
-              << q.visits << " | " << q.fits << " | " << q.curves << " (" << q.closed << ") | "
+              << q.visits << " | " << q.fits << " | " << q.largest_k << " | " << q.curves << " (" << q.closed << ") | "
               << q.on_curves << " | " << q.removed << " |\n";
   }
   std::cout << "\ngrowth exponent (least-squares slope of log time vs log N, N >= 10^4):";
@@ -382,6 +391,7 @@ void print_json(const Machine& m, const Args& a, const std::vector<Row>& rows) {
       std::cout << "], \"cpu_seconds\": " << fmt("%.6g", r.cpu_median) << ", \"points\": " << q.points << ", \"passes\": " << q.passes
                 << ", \"pass_cap_hit\": " << (q.cap_hit ? "true" : "false")
                 << ", \"visits\": " << q.visits << ", \"fits\": " << q.fits
+                << ", \"largest_neighbourhood\": " << q.largest_k
                 << ", \"threads\": " << q.threads << ", \"curves\": " << q.curves
                 << ", \"closed\": " << q.closed << ", \"on_curves\": " << q.on_curves
                 << ", \"removed\": " << q.removed;
