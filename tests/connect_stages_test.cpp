@@ -323,38 +323,49 @@ TEST(BlockedOpenEnd, ALoopWiderThanTheNoiseBandStays) {
   EXPECT_TRUE(st.woken_by.empty());
 }
 
-// The growth cap (kGrowthCap): a pending point with nothing but removed points and one pending
-// neighbour in its fit has no feature to measure against and is "not settled", so by the other
-// rules it would grow on; at the cap it stops (and is settled by D), below it, or with REF's rule,
-// it grows by one.
-TEST(GrowthCap, APendingPointStopsGrowingAtTheCap) {
-  std::mt19937_64 rng(4);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::vector<Point> pts(kGrowthCap + 400);
-  for (Point& q : pts) q = {u(rng), u(rng)};
+// The growth bounds at the stage (with Options::bound_open_ends): an interior sample of a long
+// arc whose fit holds nothing but removed points and one pending (UNVISITED) neighbour has no
+// feature to measure against and is "not settled", so by the other rules it would grow on.
+// Unlinked, it stops at the floor (kOpenEndGrowthFloor) and is settled by D; linked to one
+// partner (an open end), it keeps growing past the floor while a neighbour is pending (that room
+// is what unblock_open_end() works in) and stops at the cap (kGrowthCap). With REF's rule
+// neither stops.
+TEST(GrowthBounds, UnlinkedPointsStopAtTheFloorLinkedEndsAtTheCap) {
+  const std::size_t n = kGrowthCap + 400;
+  std::vector<Point> pts(n);
+  for (std::size_t i = 0; i < n; ++i) {  // a half circle, p = sample n / 2 in its middle
+    const double t = std::numbers::pi * static_cast<double>(i) / static_cast<double>(n - 1);
+    pts[i] = {std::cos(t), std::sin(t)};
+  }
   const NeighborIndex index(pts);
-  auto visit_at = [&](std::size_t k, bool bounded) {
+  const auto p = static_cast<std::uint32_t>(n / 2);
+  auto visit_at = [&](std::size_t k, bool bounded, bool linked) {
     ConnectState st(index, make_schedule(Schedule::reference, pts.size(), 10));
     st.bound_open_ends = bounded;
-    const std::uint32_t p = 0;
     st.knn[p].grow_to(index, p, k);
     st.fit[p] = make_fit(pts, p, st.knn[p].list());
-    st.set_state(p, st.fit[p].conforming ? State::conforming : State::nonconforming);
+    EXPECT_TRUE(st.fit[p].conforming);
+    st.set_state(p, State::conforming);
     const std::uint32_t pending = st.knn[p][k / 2];  // stays UNVISITED
-    for (std::uint32_t q = 1; q < pts.size(); ++q)
-      if (q != pending) st.set_state(q, State::removed);
+    const std::uint32_t partner = st.knn[p][0];
+    for (std::uint32_t q = 0; q < pts.size(); ++q)
+      if (q != p && q != pending) st.set_state(q, State::removed);
+    if (linked) {
+      st.set_state(partner, State::terminus);
+      st.link(p, 0, partner, 0);
+    }
     visit(st, p);
-    return std::pair{st.knn[p].size(), st.state[p]};
+    return std::pair{st.knn[p].size(), is_pending(st.state[p])};
   };
-  const auto [k_at_cap, s_at_cap] = visit_at(kGrowthCap, true);
-  EXPECT_EQ(k_at_cap, kGrowthCap);
-  EXPECT_FALSE(is_pending(s_at_cap));
-  const auto [k_below, s_below] = visit_at(kGrowthCap - 1, true);
-  EXPECT_EQ(k_below, kGrowthCap);
-  EXPECT_TRUE(is_pending(s_below));
-  const auto [k_ref, s_ref] = visit_at(kGrowthCap, false);
-  EXPECT_EQ(k_ref, kGrowthCap + 1);
-  EXPECT_TRUE(is_pending(s_ref));
+  const std::size_t floor = kOpenEndGrowthFloor;
+  EXPECT_EQ(visit_at(floor - 1, true, false), std::pair(floor, true));
+  EXPECT_EQ(visit_at(floor, true, false), std::pair(floor, false));
+  EXPECT_EQ(visit_at(floor, false, false), std::pair(floor + 1, true));
+  EXPECT_EQ(visit_at(floor, true, true), std::pair(floor + 1, true));
+  EXPECT_EQ(visit_at(kGrowthCap - 1, true, true), std::pair(kGrowthCap, true));
+  EXPECT_EQ(visit_at(kGrowthCap, true, true).first, kGrowthCap);
+  EXPECT_FALSE(visit_at(kGrowthCap, true, true).second);
+  EXPECT_EQ(visit_at(kGrowthCap, false, true).first, kGrowthCap + 1);
 }
 
 TEST(Segments, IntersectionIsAClosedSegmentTest) {

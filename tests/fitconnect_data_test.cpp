@@ -207,7 +207,7 @@ TEST(SyntheticTopology, TJunctionFinishesWithAValidManifold) {
   EXPECT_GE(r.curves.size(), 1u);
 }
 
-// The growth bounds (Options::bound_open_ends: the 1,024 floor and cap, outlier groups that
+// The growth bounds (Options::bound_open_ends: the 1,024 floor, the 2,048 cap, outlier groups that
 // stop waiting for each other) are for inputs larger and noisier than the paper's: on every shared
 // file no neighbourhood comes near the floor, and the curves are exactly those of REF's rule.
 TEST(SharedData, GrowthBoundsNeverChangeTheCurves) {

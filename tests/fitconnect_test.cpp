@@ -93,7 +93,7 @@ TEST(FitConnect, BlockedOpenEndsStopGrowingAndTheCircleStillCloses) {
   // Passes ~ the largest neighbourhood reached: REF's rule grows an end to ~9,000 neighbours.
   EXPECT_GT(r_ref.stats.passes, 5000u);
   EXPECT_LE(r.stats.passes, 1024u + 100u);
-  EXPECT_LE(r.stats.largest_neighbourhood, 1024u);
+  EXPECT_LE(r.stats.largest_neighbourhood, 2048u);
   EXPECT_GT(r_ref.stats.largest_neighbourhood, 5000u);
 }
 
@@ -151,7 +151,7 @@ TEST(FitConnect, OpenEndsAndOutliersStopGrowingWithCurvesAsGoodAsREFs) {
     for (const Curve& c : r.curves) EXPECT_FALSE(c.closed) << "seed " << seed;
     EXPECT_GT(r_ref.stats.passes, n) << "seed " << seed;
     EXPECT_LT(r.stats.passes, n / 2) << "seed " << seed;
-    EXPECT_LE(r.stats.largest_neighbourhood, 1024u) << "seed " << seed;
+    EXPECT_LE(r.stats.largest_neighbourhood, 2048u) << "seed " << seed;
     EXPECT_GT(r_ref.stats.largest_neighbourhood, n / 2) << "seed " << seed;
     const Score s = score(r), s_ref = score(r_ref);
     EXPECT_GE(s.on_curve, s_ref.on_curve * 9 / 10) << "seed " << seed;

@@ -51,9 +51,10 @@ struct Options {
   Schedule schedule = Schedule::reference;  ///< visit order of the FitConnect loop
   /// Bound the growth of open curve ends at 1,024 neighbours and clear what blocks them (noise
   /// loops, termini out of reach; docs/algorithm.md "Blocked open ends"), keep groups of
-  /// outliers from waiting for each other, and stop every pending point at 1,024 ("Local
-  /// exhaustion"). Never reached on the paper's data (Stats::largest_neighbourhood < 1,024
-  /// there); on large noisy inputs it turns REF's quadratic growth into a linear one.
+  /// outliers from waiting for each other, and stop unlinked pending points at 1,024 and every
+  /// one at 2,048 ("Local exhaustion"). Never reached on the paper's data
+  /// (Stats::largest_neighbourhood < 1,024 there); on large noisy inputs it turns REF's quadratic
+  /// growth into a linear one.
   /// false: REF's rule, ends grow until K holds the whole input (for comparison).
   bool bound_open_ends = true;
   /// Called now and then with the fraction of samples settled (0..1), from the calling thread.
@@ -109,7 +110,7 @@ struct Stats {
   std::uint64_t fits = 0;        ///< circle fits computed
   std::uint64_t operations = 0;  ///< sum over visits of 1 + |L0| + |L1|
   /// The largest neighbourhood K(p) any sample grew to (FitConnect; 0 for HNN-Crust): REF's rule
-  /// lets open ends and outliers grow to the whole input, the default stops every one at 1,024.
+  /// lets open ends and outliers grow to the whole input, the default stops every one at 2,048.
   std::uint64_t largest_neighbourhood = 0;
   bool pass_cap_hit = false;     ///< the loop stopped at Options::max_passes
   std::uint64_t duplicates = 0;  ///< input samples merged into an identical one

@@ -226,6 +226,15 @@ bool locally_exhausted(ConnectState& st, std::uint32_t p) {
     st.woken_by.erase(p);
     return true;
   }
+  // An unlinked point stops at the floor, whether or not its neighbours are settled: points
+  // that waited there for ends still growing towards it were nearly half of all fitted points on
+  // the spiral with outliers, and settling them at once keeps more of the spiral on its curve
+  // (docs/performance.md, seventh round). Linked ends keep the room up to the cap, where
+  // unblock_open_end() works (capped there too, a noisy circle of 10^6 kept a noise loop).
+  if (st.bound_open_ends && links == 0 && st.knn[p].size() >= kOpenEndGrowthFloor) {
+    st.woken_by.erase(p);
+    return true;
+  }
   if (links > 0) {
     if (!st.bound_open_ends || sp != State::conforming || links != 1) return false;
     if (st.knn[p].size() < kOpenEndGrowthFloor) return false;  // the cheap test first

@@ -202,11 +202,10 @@ struct ConnectState {
 
 /// The smallest K a linked open end is bounded at (connect.cpp, locally_exhausted()).
 inline constexpr std::size_t kOpenEndGrowthFloor = 1024;
-/// No pending point grows past this many neighbours (with Options::bound_open_ends): the floor
-/// itself, 1.8 times the largest neighbourhood on the paper's data (578, bot). (Twice the floor,
-/// as at first, gave fewer spiral samples on curves and more skipping edges on 12 of 12 seeds of
-/// the spiral with outliers, for 24 % more work: docs/performance.md, seventh round.)
-inline constexpr std::size_t kGrowthCap = kOpenEndGrowthFloor;
+/// The floor is also where an unlinked pending point stops (connect.cpp). No pending point grows
+/// past kGrowthCap (with Options::bound_open_ends): twice the floor, 3.5 times the largest
+/// neighbourhood on the paper's data (578, bot); only linked ends get there.
+inline constexpr std::size_t kGrowthCap = 2 * kOpenEndGrowthFloor;
 
 /// True when q is in K(p), i.e. no farther from p than the last of K(p).
 bool holds_in_knn(const ConnectState& st, std::uint32_t p, std::uint32_t q);
