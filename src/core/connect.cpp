@@ -219,19 +219,15 @@ bool locally_exhausted(ConnectState& st, std::uint32_t p) {
   const State sp = st.state[p];
   if (sp != State::conforming && sp != State::nonconforming) return false;
   const int links = st.degree(p);
-  // At kGrowthCap nothing keeps a pending point growing any more: a neighbourhood that large
-  // nearly always holds some pending point somewhere, so "wait until it is settled" need not end
-  // (two outliers side by side on the spiral of 10^6 grew to 67,637 neighbours).
-  if (st.bound_open_ends && st.knn[p].size() >= kGrowthCap) {
-    st.woken_by.erase(p);
-    return true;
-  }
-  // An unlinked point stops at the floor, whether or not its neighbours are settled: points
-  // that waited there for ends still growing towards it were nearly half of all fitted points on
-  // the spiral with outliers, and settling them at once keeps more of the spiral on its curve
-  // (docs/performance.md, seventh round). Linked ends keep the room up to the cap, where
-  // unblock_open_end() works (capped there too, a noisy circle of 10^6 kept a noise loop).
-  if (st.bound_open_ends && links == 0 && st.knn[p].size() >= kOpenEndGrowthFloor) {
+  // Past a hard bound nothing keeps a pending point growing any more, settled or not: a
+  // neighbourhood that large nearly always holds some pending point somewhere, so "wait until it
+  // is settled" need not end (two outliers side by side on the spiral of 10^6 grew to 67,637
+  // neighbours). Unlinked points stop at the floor: those that waited there for ends still
+  // growing towards it were nearly half of all fitted points on the spiral with outliers, and
+  // settling them at once keeps more of the spiral on its curve (docs/performance.md, seventh
+  // round). Linked ends keep the room up to kGrowthCap, where unblock_open_end() works (capped at
+  // the floor too, the noisy circle of 10^6 kept a noise loop and stayed open).
+  if (st.bound_open_ends && st.knn[p].size() >= (links == 0 ? kOpenEndGrowthFloor : kGrowthCap)) {
     st.woken_by.erase(p);
     return true;
   }
