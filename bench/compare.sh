@@ -1,16 +1,20 @@
 #!/usr/bin/env bash
 # Compares two revisions of fitconnect side by side in one run (docs/performance.md):
 #   bench/compare.sh REV_A REV_B [--max N] [--repeat R] [--case LIST] [--threads T] [--budget S]
-#                                [--timeout S] [--seed S] [--no-denoise]
+#                                [--timeout S] [--seed S] [--no-denoise] [--schedule S]
+#                                [--schedule-a S] [--schedule-b S]
 # Each revision's library is built once (Release, no tests/CLI/Python/render/bench) in a temporary
 # git worktree under build/compare/, and this checkout's bench/scaling.cpp (public API only) is
 # compiled against it, so both sides run the same driver on the same seeded inputs. The two
 # binaries then run alternately, one size and one repeat at a time (A, B, A, B, ...), so machine
 # load drifts hit both alike; the table gives each side's median time and peak RSS and B/A.
+# --schedule S sets Options::schedule on both sides, --schedule-a/-b on one (tiled or reference;
+# revisions before the tiled schedule accept only reference). E.g. the two schedules of one build:
+#   bench/compare.sh HEAD HEAD --schedule-a reference
 # Builds are cached by commit in build/compare/<sha>/; delete that folder to rebuild.
 set -euo pipefail
 if (($# < 2)); then
-  sed -n '2,4p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,5p' "$0" | sed 's/^# \{0,1\}//'
   exit 2
 fi
 REV_A=$1
@@ -59,12 +63,15 @@ rev_a, bin_a, rev_b, bin_b, *args = sys.argv[1:]
 opts = {"--max": "1000000", "--repeat": None, "--case": "circle,noisy-circle,spiral-outliers",
         "--budget": "120"}
 passthrough = []  # flags handed to every scaling run unchanged
+side = {"a": [], "b": []}  # flags for one side only
 i = 0
 while i < len(args):
     a = args[i]
     if a in opts and i + 1 < len(args):
         opts[a] = args[i + 1]; i += 2
-    elif a in ("--threads", "--timeout", "--seed") and i + 1 < len(args):
+    elif a in ("--schedule-a", "--schedule-b") and i + 1 < len(args):
+        side[a[-1]] = ["--schedule", args[i + 1]]; i += 2
+    elif a in ("--threads", "--timeout", "--seed", "--schedule") and i + 1 < len(args):
         passthrough += [a, args[i + 1]]; i += 2
     elif a == "--no-denoise":
         passthrough.append(a); i += 1
@@ -73,9 +80,9 @@ while i < len(args):
 max_n, budget = int(float(opts["--max"])), float(opts["--budget"])
 sizes = [n for n in (10**3, 10**4, 10**5, 10**6) if n <= max_n]
 
-def run(binary, case, n):
+def run(binary, case, n, extra):
     cmd = [binary, "--json", "--case", case, "--n", str(n), "--repeat", "1",
-           "--budget", str(budget)] + passthrough
+           "--budget", str(budget)] + passthrough + extra
     out = subprocess.run(cmd, capture_output=True, text=True)
     if out.returncode != 0:
         sys.exit(f"compare: {' '.join(cmd)} exited {out.returncode}: {out.stderr.strip()}")
@@ -88,7 +95,7 @@ def median(v):
 first = json.loads(subprocess.run([bin_a, "--json", "--n", "3", "--case", "circle", "--repeat", "1"],
                                   capture_output=True, text=True, check=True).stdout)["machine"]
 print(f"machine: {first['cores']} cores (nproc), {first['cpu']}, {first['ram_gib']:.1f} GiB RAM, load average {first.get('load', '?')}")
-print(f"A = {rev_a}, B = {rev_b}; runs alternate A, B per repeat; extra flags: {' '.join(passthrough) or 'none'}\n")
+print(f"A = {rev_a}, B = {rev_b}; runs alternate A, B per repeat; extra flags: {' '.join(passthrough) or 'none'}; A only: {' '.join(side['a']) or 'none'}; B only: {' '.join(side['b']) or 'none'}\n")
 print("| case | N | A time (s) | B time (s) | B/A time | B/A CPU | A RSS (MB) | B RSS (MB) | A visits | B visits | A curves | B curves | runs |")
 print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
 for case in opts["--case"].split(","):
@@ -100,8 +107,8 @@ for case in opts["--case"].split(","):
         ra, rb = [], []
         for _ in range(repeat):
             print(f"compare: {case} N={n} ...", file=sys.stderr, flush=True)
-            ra.append(run(bin_a, case, n))
-            rb.append(run(bin_b, case, n))
+            ra.append(run(bin_a, case, n, side["a"]))
+            rb.append(run(bin_b, case, n, side["b"]))
             if not (ra[-1]["ok"] and rb[-1]["ok"]) or max(ra[-1]["seconds"], rb[-1]["seconds"]) > budget:
                 break
         a, b = ra[-1], rb[-1]

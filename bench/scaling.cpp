@@ -33,7 +33,7 @@ using namespace fitconnect;
 
 constexpr const char* kUsage =
     "usage: scaling [--max N] [--repeat R] [--threads T] [--json] [--budget S] [--timeout S]\n"
-    "               [--case NAME[,NAME...]] [--n N] [--seed S] [--no-denoise]\n"
+    "               [--case NAME[,NAME...]] [--n N] [--seed S] [--no-denoise] [--schedule S]\n"
     "  --max N      largest size (default 1000000); sizes are 10^3, 10^4, 10^5, 10^6\n"
     "  --n N        run this one size only (any N >= 3)\n"
     "  --repeat R   runs per size, the median is reported (default 3 for N <= 1e5, else 1)\n"
@@ -43,6 +43,8 @@ constexpr const char* kUsage =
     "  --case LIST  circle, noisy-circle, spiral-outliers (default all three)\n"
     "  --seed S     RNG seed of the inputs (default 1)\n"
     "  --no-denoise Options::denoise = false\n"
+    "  --schedule S Options::schedule: tiled (the default) or reference (REF's order; the only\n"
+    "               one of revisions before the tiled schedule, which accept only this)\n"
     "  --json       one JSON document instead of the Markdown table\n";
 
 struct Args {
@@ -55,6 +57,7 @@ struct Args {
   std::vector<std::string> cases = bench::case_names();
   std::uint64_t seed = 1;
   bool denoise = true;
+  std::string schedule = "tiled";
   bool json = false;
 };
 
@@ -75,6 +78,17 @@ template <class S>
 std::uint64_t largest_neighbourhood(const S& s) {
   if constexpr (requires { s.largest_neighbourhood; }) return s.largest_neighbourhood;
   else return 0;
+}
+
+/// Options::schedule by name. bench/compare.sh compiles this driver against older revisions too,
+/// whose only order is REF's: there "reference" is their default and "tiled" an error.
+template <class O>
+void set_schedule(O& o, const std::string& name) {
+  if constexpr (requires(O& x) { decltype(x.schedule)::tiled; }) {
+    o.schedule = name == "reference" ? decltype(o.schedule)::reference : decltype(o.schedule)::tiled;
+  } else if (name != "reference") {
+    throw std::runtime_error("this revision has no tiled schedule (use --schedule reference)");
+  }
 }
 
 struct Run {
@@ -124,6 +138,11 @@ Args parse_args(int argc, char** argv) {
     else if (f == "--timeout") a.timeout = static_cast<unsigned>(std::ceil(parse_seconds(f, value())));
     else if (f == "--seed") a.seed = parse_count(f, value());
     else if (f == "--no-denoise") a.denoise = false;
+    else if (f == "--schedule") {
+      a.schedule = value();
+      if (a.schedule != "tiled" && a.schedule != "reference")
+        usage_error("unknown schedule '" + a.schedule + "' (tiled or reference)");
+    }
     else if (f == "--json") a.json = true;
     else if (f == "--case") {
       a.cases.clear();
@@ -152,6 +171,7 @@ Args parse_args(int argc, char** argv) {
     Options o;
     o.threads = a.threads;
     o.denoise = a.denoise;
+    set_schedule(o, a.schedule);
     const auto t0 = std::chrono::steady_clock::now();
     const Result res = reconstruct(pts, o);
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -342,7 +362,7 @@ void print_markdown(const Machine& m, const Args& a, const std::vector<Row>& row
             << fmt("%.1f", m.ram_gib) << " GiB RAM, load average " << m.load << "\n"
             << "fitconnect " << version() << ", threads option " << a.threads
             << (a.threads == 0 ? " (all cores)" : "") << ", denoise " << (a.denoise ? "on" : "off")
-            << ", seed " << a.seed << ", budget " << a.budget << " s, timeout " << a.timeout
+            << ", schedule " << a.schedule << ", seed " << a.seed << ", budget " << a.budget << " s, timeout " << a.timeout
             << " s\n\n";
   std::cout << "| case | N | points | time (s) | CPU (s) | runs | peak RSS (MB) | passes | visits | fits | "
                "largest K | curves (closed) | on curves | removed |\n"
@@ -375,7 +395,8 @@ void print_json(const Machine& m, const Args& a, const std::vector<Row>& rows) {
             << ", \"ram_gib\": " << fmt("%.2f", m.ram_gib)
             << ", \"load\": " << json_string(m.load) << "},\n \"version\": "
             << json_string(version()) << ", \"threads_option\": " << a.threads
-            << ", \"denoise\": " << (a.denoise ? "true" : "false") << ", \"seed\": " << a.seed
+            << ", \"denoise\": " << (a.denoise ? "true" : "false")
+            << ", \"schedule\": " << json_string(a.schedule) << ", \"seed\": " << a.seed
             << ",\n \"rows\": [";
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const Row& r = rows[i];

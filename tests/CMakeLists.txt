@@ -150,6 +150,12 @@ if(TARGET fitconnect_cli)
   fitconnect_cli_test(cli_ref_open_ends
     ARGS reconstruct|${D}/noisy_circle.xy|--ref-open-ends
     STDOUT "1000 points -> 1 curve \\(1 closed, 0 open\\).*curve 0: closed, 179 vertices")
+  # REF's schedule: accepted, and the same curves as the default tiled one on an input of one tile.
+  fitconnect_cli_test(cli_schedule_reference
+    ARGS reconstruct|${D}/noisy_circle.xy|--schedule|reference
+    STDOUT "1000 points -> 1 curve \\(1 closed, 0 open\\).*curve 0: closed, 179 vertices")
+  fitconnect_cli_test(cli_unknown_schedule ARGS reconstruct|${D}/circle.xy|--schedule|zigzag CODE 2
+    STDERR "--schedule.*zigzag")
   fitconnect_cli_test(cli_output_in_missing_folder
     ARGS reconstruct|${D}/small_circle.xy|${HNN}|-o|${D}/no_such_folder/out.json CODE 2
     STDERR "folder '.*no_such_folder' does not exist" CHECK "absent|${D}/no_such_folder")

@@ -164,6 +164,55 @@ TEST(FitConnect, OpenEndsAndOutliersStopGrowingWithCurvesAsGoodAsREFs) {
   EXPECT_LE(bounded_total.bad_edges, ref_total.bad_edges);
 }
 
+// The tiled schedule (the default) makes REF's passes tile by tile. An input of at most 8,192
+// samples is one tile: the very visits of REF's schedule. A larger one is cut into tiles; the
+// visits then differ, so the check is against the truth: the noisy circle (δ = 3h, random order)
+// stays one closed curve as close to the circle as under REF's order.
+TEST(FitConnect, TiledScheduleIsREFsOnOneTileAndAsCloseToTheTruthOnMany) {
+  {
+    const std::size_t n = 6000;
+    const auto pts = noisy_circle_at_random_angles(n, 3 * 2 * std::numbers::pi / n, 3);
+    Options tiled, ref;
+    ref.schedule = Schedule::reference;
+    const Result a = reconstruct(pts, tiled), b = reconstruct(pts, ref);
+    EXPECT_EQ(a.stats.tiles, 1u);
+    EXPECT_EQ(b.stats.tiles, 0u);
+    EXPECT_EQ(a.stats.visits, b.stats.visits);
+    EXPECT_EQ(a.stats.operations, b.stats.operations);
+    ASSERT_EQ(a.curves.size(), b.curves.size());
+    for (std::size_t c = 0; c < a.curves.size(); ++c) {
+      EXPECT_EQ(a.curves[c].indices, b.curves[c].indices);
+      EXPECT_EQ(a.curves[c].points, b.curves[c].points);  // bitwise
+    }
+  }
+  const std::size_t n = 40000;
+  const double h = 2 * std::numbers::pi / n;
+  for (std::uint64_t seed = 1; seed <= 2; ++seed) {
+    const auto pts = noisy_circle_at_random_angles(n, 3 * h, seed);
+    Options tiled, ref;
+    ref.schedule = Schedule::reference;
+    const Result a = reconstruct(pts, tiled), b = reconstruct(pts, ref);
+    EXPECT_GE(a.stats.tiles, 5u);
+    double mean[2] = {0, 0}, worst[2] = {0, 0};
+    for (int k = 0; k < 2; ++k) {
+      const Result& r = k == 0 ? a : b;
+      ASSERT_EQ(check_manifold(r, n), "") << "seed " << seed;
+      ASSERT_EQ(r.curves.size(), 1u) << "seed " << seed;
+      EXPECT_TRUE(r.curves[0].closed) << "seed " << seed;
+      for (const Point& q : r.curves[0].points) {
+        const double d = std::abs(std::hypot(q.x, q.y) - 1) / h;
+        mean[k] += d / static_cast<double>(r.curves[0].points.size());
+        worst[k] = std::max(worst[k], d);
+      }
+    }
+    const double va = static_cast<double>(a.curves[0].indices.size());
+    const double vb = static_cast<double>(b.curves[0].indices.size());
+    EXPECT_NEAR(va / vb, 1.0, 0.02) << "seed " << seed;
+    EXPECT_LT(mean[0], 1.02 * mean[1]) << "seed " << seed;
+    EXPECT_LT(worst[0], 6.0) << "seed " << seed;
+  }
+}
+
 // A clean circle with two small groups of outliers inside (a ring of six, and six along a
 // parabola): the outliers of each group are each other's only pending neighbours. Under REF's rule
 // each waits for the others until they all have grown far (728 passes here), and meanwhile their
@@ -381,6 +430,7 @@ TEST(FitConnect, ResultDoesNotDependOnTheThreadCount) {
   Options one;
   one.threads = 1;
   const Result a = reconstruct(pts, one);
+  EXPECT_GT(a.stats.tiles, 1u);  // the default tiled schedule really cuts this input
   for (unsigned t : {2u, 3u, 8u}) {
     Options many;
     many.threads = t;

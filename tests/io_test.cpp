@@ -393,7 +393,7 @@ Result sample_result() {
   r.samples[5].has_fit = true;
   r.samples[5].fit_is_line = true;
   r.samples[5].fit_center = {6, 5.5};
-  r.stats = {"fitconnect", 0.125, 3, 40, 55, 1234, 17, true, 1, 2, {0.0625, 0.5, 0.25, 1e-7, 3.0}};
+  r.stats = {"fitconnect", 0.125, 3, 40, 55, 1234, 17, 5, true, 1, 2, {0.0625, 0.5, 0.25, 1e-7, 3.0}};
   return r;
 }
 
@@ -420,6 +420,7 @@ void expect_same_curves(const Result& a, const Result& b) {
   EXPECT_EQ(a.stats.fits, b.stats.fits);
   EXPECT_EQ(a.stats.operations, b.stats.operations);
   EXPECT_EQ(a.stats.largest_neighbourhood, b.stats.largest_neighbourhood);
+  EXPECT_EQ(a.stats.tiles, b.stats.tiles);
   EXPECT_EQ(a.stats.pass_cap_hit, b.stats.pass_cap_hit);
   EXPECT_EQ(a.stats.duplicates, b.stats.duplicates);
   EXPECT_EQ(a.stats.threads, b.stats.threads);
@@ -494,7 +495,7 @@ TEST(JsonWriter, SchemaKeysAndValues) {
   for (const auto& [k, v] : doc["stats"].items()) stats.push_back(k);
   EXPECT_EQ(stats,
             (std::vector<std::string>{"method", "seconds", "passes", "visits", "fits", "operations",
-                                      "largest_neighbourhood", "pass_cap_hit", "duplicates", "threads", "phases"}));
+                                      "largest_neighbourhood", "tiles", "pass_cap_hit", "duplicates", "threads", "phases"}));
   EXPECT_EQ(doc["stats"]["operations"], 1234);
   EXPECT_EQ(doc["stats"]["phases"].dump(),
             R"({"prepare":0.0625,"neighbours":0.5,"connect":0.25,"denoise":1e-07,"output":3.0})");

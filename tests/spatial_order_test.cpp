@@ -137,4 +137,68 @@ TEST(SpatialOrder, HnnCrustIsUnchangedByTheRenumbering) {
   EXPECT_EQ(links_to_work(hnn_crust(permuted.index), permuted.order), hnn_crust(plain));
 }
 
+/// Tile t of `order` as [first, last) internal indices.
+std::pair<std::uint32_t, std::uint32_t> tile_range(const SpatialOrder& order, std::size_t t) {
+  const auto end = t + 1 < order.tile_start.size() ? order.tile_start[t + 1]
+                                                   : static_cast<std::uint32_t>(order.size());
+  return {order.tile_start[t], end};
+}
+
+TEST(SpatialOrder, TilesAreCompactRunsOfAtMostTheTileSize) {
+  const auto pts = test::noisy_circle_at_random_angles(5000, 0.01, 4);
+  const std::size_t tile_size = 256;
+  const SpatialOrder order = make_spatial_order(pts, tile_size);
+  ASSERT_FALSE(order.tile_start.empty());
+  EXPECT_EQ(order.tile_start.front(), 0u);
+  EXPECT_TRUE(std::is_sorted(order.tile_start.begin(), order.tile_start.end()));
+  EXPECT_GE(order.tile_start.size(), 5000 / tile_size);
+  double diagonals = 0;
+  for (std::size_t t = 0; t < order.tile_start.size(); ++t) {
+    const auto [lo, hi] = tile_range(order, t);
+    ASSERT_LT(lo, hi) << "tile " << t << " is empty";
+    ASSERT_LE(hi - lo, tile_size) << "tile " << t;
+    double x0 = 9, x1 = -9, y0 = 9, y1 = -9;
+    for (std::uint32_t i = lo; i < hi; ++i) {
+      const Point p = pts[order.rank[i]];
+      x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+    }
+    diagonals += std::hypot(x1 - x0, y1 - y0);
+  }
+  // Quadtree cells along the Morton curve: a tile is a short stretch of the circle (about 1/20 of
+  // it here), not a scatter over it (a random cut would give the whole diagonal, 2.8).
+  EXPECT_LT(diagonals / static_cast<double>(order.tile_start.size()), 0.6);
+}
+
+TEST(SpatialOrder, SmallInputsAndOneCellAreOneTile) {
+  const auto pts = test::noisy_circle_at_random_angles(300, 0.01, 5);
+  EXPECT_EQ(make_spatial_order(pts, 300).tile_start, (std::vector<std::uint32_t>{0}));
+  EXPECT_GT(make_spatial_order(pts, 299).tile_start.size(), 1u);
+  // Points that share the finest Morton cell cannot be split: one tile over the size.
+  EXPECT_EQ(make_spatial_order(std::vector<Point>(10, Point{1, 1}), 4).tile_start,
+            (std::vector<std::uint32_t>{0}));
+  EXPECT_TRUE(make_spatial_order(std::vector<Point>{}).tile_start.empty());
+}
+
+TEST(SpatialOrder, TiledVisitOrderIsTheWorkSetOrderInsideEachTile) {
+  const auto pts = test::noisy_circle_at_random_angles(4000, 0.01, 6);
+  for (const std::size_t tile_size : {4000u, 500u, 37u}) {
+    const SpatialOrder order = make_spatial_order(pts, tile_size);
+    std::vector<std::uint32_t> key, unkey;
+    make_tiled_visit_order(order, key, unkey);
+    ASSERT_EQ(key.size(), pts.size());
+    for (std::uint32_t i = 0; i < pts.size(); ++i) ASSERT_EQ(unkey[key[i]], i);
+    for (std::size_t t = 0; t < order.tile_start.size(); ++t) {
+      const auto [lo, hi] = tile_range(order, t);
+      for (std::uint32_t k = lo; k < hi; ++k) {
+        ASSERT_GE(unkey[k], lo) << "a key leaves its tile";
+        ASSERT_LT(unkey[k], hi) << "a key leaves its tile";
+        if (k > lo) ASSERT_LT(order.rank[unkey[k - 1]], order.rank[unkey[k]]) << "tile " << t;
+      }
+    }
+    // One tile: exactly REF's order.
+    if (order.tile_start.size() == 1) EXPECT_EQ(key, order.rank);
+    else EXPECT_NE(key, order.rank);
+  }
+}
+
 }  // namespace

@@ -21,6 +21,7 @@ struct ReconstructArgs {
   std::string output;
   std::string format;
   std::string method = "fitconnect";
+  std::string schedule = "tiled";
   bool no_denoise = false;
   bool details = false;
   bool quiet = false;
@@ -76,6 +77,7 @@ int run(const ReconstructArgs& a) {
   options.max_passes = a.max_passes;
   options.threads = a.threads;
   options.bound_open_ends = !a.ref_open_ends;
+  options.schedule = parse_schedule(a.schedule);
   // Progress on standard error (share of samples settled), for long runs: when stderr is a
   // terminal, or forced with --progress. The line is cleared when the run ends.
   const bool show_progress = !a.quiet && (a.progress || isatty(fileno(stderr)));
@@ -187,6 +189,13 @@ Action add_reconstruct_command(CLI::App& app) {
                "what blocks them (noise loops, termini out of reach), and let groups of outliers wait "
                "for each other. For comparisons with REF; "
                "the same result on the paper's data, much slower on large noisy inputs.");
+  sub->add_option("--schedule", args->schedule,
+                  "Visit order of the FitConnect loop: tiled (the default: REF's passes, made "
+                  "tile by tile over spatial tiles of up to 8,192 points; the same result as "
+                  "reference on inputs of up to 8,192 points, faster on large ones) or reference "
+                  "(REF's passes over all points in input order, for comparisons with REF). "
+                  "Example: --schedule reference")
+      ->check(CLI::IsMember({"tiled", "reference"}));
   sub->add_option("--threads", args->threads,
                   "Worker threads for the parallel stages; 0 = all cores (default). The result "
                   "does not depend on it.");

@@ -25,6 +25,12 @@ enum class Method {
 
 /// Which point the FitConnect visit loop takes next (ALGORITHM.md §5.3).
 enum class Schedule {
+  /// Passes over the pending points as REF makes them, but tile by tile: the samples are cut
+  /// into spatial tiles of at most 8,192 (quadtree cells along a Morton curve), and a pass visits
+  /// the tiles one after another, each in index order. The same visits as `reference` on inputs
+  /// of up to 8,192 samples (one tile); on larger ones a pass sweeps memory once instead of
+  /// jumping at every visit (10^6 random-order samples: about 1.5× faster).
+  tiled,
   reference,  ///< REF's passes over all pending points in index order.
 };
 
@@ -48,7 +54,7 @@ struct Options {
   /// grids), where FitConnect's neighbourhoods grow without end in sight.
   std::uint64_t max_operations = 0;
   unsigned threads = 0;  ///< worker threads for the parallel stages; 0 = all cores
-  Schedule schedule = Schedule::reference;  ///< visit order of the FitConnect loop
+  Schedule schedule = Schedule::tiled;  ///< visit order of the FitConnect loop
   /// Bound the growth of open curve ends at 1,024 neighbours and clear what blocks them (noise
   /// loops, termini out of reach; docs/algorithm.md "Blocked open ends"), keep groups of
   /// outliers from waiting for each other, and stop unlinked pending points at 1,024 and every
@@ -112,6 +118,9 @@ struct Stats {
   /// The largest neighbourhood K(p) any sample grew to (FitConnect; 0 for HNN-Crust): REF's rule
   /// lets open ends and outliers grow to the whole input, the default stops every one at 2,048.
   std::uint64_t largest_neighbourhood = 0;
+  /// Spatial tiles the visit loop went by (Schedule::tiled): 1 when the input is one tile (REF's
+  /// order exactly), 0 for Schedule::reference and HNN-Crust.
+  std::uint64_t tiles = 0;
   bool pass_cap_hit = false;     ///< the loop stopped at Options::max_passes
   std::uint64_t duplicates = 0;  ///< input samples merged into an identical one
   unsigned threads = 1;          ///< threads used
@@ -139,5 +148,9 @@ std::string to_string(Method method);
 std::string to_string(SampleClass kind);
 /// Parses "fitconnect", "hnn-crust" or "hnn_crust"; throws InvalidInput otherwise.
 Method parse_method(const std::string& text);
+/// "tiled" / "reference".
+std::string to_string(Schedule schedule);
+/// Parses "tiled" or "reference"; throws InvalidInput otherwise.
+Schedule parse_schedule(const std::string& text);
 
 }  // namespace fitconnect

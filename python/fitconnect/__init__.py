@@ -40,6 +40,7 @@ __all__ = [
     "LAYERS",
     "METHODS",
     "Result",
+    "SCHEDULES",
     "SHAPES",
     "SampleClass",
     "Sampling",
@@ -61,6 +62,9 @@ FORMATS: tuple[str, ...] = ("json", "obj", "xy", "svg", "geojson")
 #: The algorithms reconstruct() offers: FitConnect (noisy input, open curves, outliers) and
 #: HNN-Crust (the noise-free base case).
 METHODS: tuple[str, ...] = ("fitconnect", "hnn-crust")
+
+#: Visit orders of FitConnect's loop: REF's passes tile by tile (the default), or over all points.
+SCHEDULES: tuple[str, ...] = ("tiled", "reference")
 
 PathLike = Union[str, "os.PathLike[str]"]
 
@@ -127,6 +131,7 @@ def reconstruct(
     max_work: int = 0,
     max_passes: int = 99999,
     ref_open_ends: bool = False,
+    schedule: str = "tiled",
 ) -> Result:
     """Reconstructs the curves through a set of unordered 2D samples.
 
@@ -148,6 +153,10 @@ def reconstruct(
             as the authors' program does, instead of stopping them at 1,024 neighbours and
             clearing what blocks them (noise loops, termini out of reach). For comparisons with
             REF: the same result on the paper's data, much slower on large noisy inputs.
+        schedule: the visit order of the FitConnect loop. ``"tiled"`` (the default) makes REF's
+            passes tile by tile over spatial tiles of up to 8,192 points: the same result as
+            ``"reference"`` on inputs of up to 8,192 points, faster on large ones.
+            ``"reference"``: REF's passes over all points in input order, for comparisons.
 
     Returns:
         A Result: ``curves`` (list of Curve), per-sample arrays (``sample_class``, ``noise``,
@@ -157,7 +166,7 @@ def reconstruct(
         TypeError: points are not real numbers (strings, complex, objects), or an argument has
             the wrong type.
         ValueError: points do not have shape (N, 2), are empty, hold a NaN or infinite
-            coordinate, or method is unknown.
+            coordinate, or method or schedule is unknown.
         RuntimeError: the work limit was reached (the message says so), or an internal guarantee
             broke (a bug in fitconnect; please report it).
     """
@@ -177,6 +186,12 @@ def reconstruct(
         raise ValueError(f"max_passes must be >= 1, got {max_passes}")
     if not isinstance(ref_open_ends, (bool, np.bool_)):
         raise TypeError(f"ref_open_ends must be a bool, got {type(ref_open_ends).__name__}")
+    if not isinstance(schedule, str):
+        raise TypeError(
+            f"schedule must be a str, one of {SCHEDULES}, got {type(schedule).__name__}"
+        )
+    if schedule not in SCHEDULES:
+        raise ValueError(f"unknown schedule {schedule!r}; expected one of {SCHEDULES}")
     return _core.reconstruct(
         _as_points(points),
         method,
@@ -184,6 +199,7 @@ def reconstruct(
         int(max_work),
         int(max_passes),
         bool(ref_open_ends),
+        schedule,
     )
 
 

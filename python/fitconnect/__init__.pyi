@@ -15,6 +15,7 @@ from ._core import Truth as Truth
 __version__: str
 __all__: list[str]
 METHODS: tuple[str, ...]
+SCHEDULES: tuple[str, ...]
 FORMATS: tuple[str, ...]
 SHAPES: tuple[str, ...]
 LAYERS: tuple[str, ...]
@@ -36,6 +37,7 @@ def reconstruct(
     max_work: int = 0,
     max_passes: int = 99999,
     ref_open_ends: bool = False,
+    schedule: str = "tiled",
 ) -> Result:
     """Reconstructs the curves through a set of unordered 2D samples ((N, 2) array-like)."""
 

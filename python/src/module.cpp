@@ -80,7 +80,8 @@ py::array per_sample(PyResult& r, std::optional<py::array>& cache, F f) {
 }
 
 PyResult run_reconstruct(const PointArray& points, const std::string& method, bool denoise,
-                         std::uint64_t max_work, std::uint64_t max_passes, bool ref_open_ends) {
+                         std::uint64_t max_work, std::uint64_t max_passes, bool ref_open_ends,
+                         const std::string& schedule) {
   if (points.ndim() != 2 || points.shape(1) != 2)
     throw InvalidInput("points must have shape (N, 2)");
   Options options;
@@ -89,6 +90,7 @@ PyResult run_reconstruct(const PointArray& points, const std::string& method, bo
   options.max_operations = max_work;
   options.max_passes = max_passes;
   options.bound_open_ends = !ref_open_ends;
+  options.schedule = parse_schedule(schedule);
   const std::span<const Point> input(reinterpret_cast<const Point*>(points.data()),
                                      static_cast<std::size_t>(points.shape(0)));
   PyResult out;
@@ -140,6 +142,7 @@ py::dict stats_dict(const Stats& s) {
   d["fits"] = s.fits;
   d["operations"] = s.operations;
   d["largest_neighbourhood"] = s.largest_neighbourhood;
+  d["tiles"] = s.tiles;
   d["pass_cap_hit"] = s.pass_cap_hit;
   d["duplicates"] = s.duplicates;
   d["threads"] = s.threads;
@@ -598,7 +601,7 @@ void bind(py::module_& m) {
       .def_property_readonly(
           "stats", [](const PyResult& r) { return stats_dict(r.result.stats); },
           "Counters of the run as a dict: method, seconds, passes, visits, fits, operations "
-          "(the paper's Table 1 column), largest_neighbourhood, pass_cap_hit, duplicates, threads, phases (seconds per stage: "
+          "(the paper's Table 1 column), largest_neighbourhood, tiles, pass_cap_hit, duplicates, threads, phases (seconds per stage: "
           "prepare, neighbours, connect, denoise, output).")
       .def(
           "to_json",
@@ -625,9 +628,9 @@ void bind(py::module_& m) {
 
   m.def("reconstruct", &run_reconstruct, py::arg("points").noconvert(), py::arg("method"),
         py::arg("denoise"), py::arg("max_work") = 0, py::arg("max_passes") = Options{}.max_passes,
-        py::arg("ref_open_ends") = false,
-        "reconstruct(points, method, denoise, max_work=0, max_passes=99999, ref_open_ends=False) "
-        "-> Result\n\n"
+        py::arg("ref_open_ends") = false, py::arg("schedule") = "tiled",
+        "reconstruct(points, method, denoise, max_work=0, max_passes=99999, ref_open_ends=False, "
+        "schedule='tiled') -> Result\n\n"
         "The unchecked core call: points must be a C-contiguous float64 array of shape (N, 2). "
         "Use fitconnect.reconstruct(), which accepts any array-like and explains bad input.");
 

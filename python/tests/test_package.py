@@ -91,9 +91,11 @@ def test_reconstruct_signature_is_keyword_only_after_points():
         "max_work",
         "max_passes",
         "ref_open_ends",
+        "schedule",
     ]
     assert sig.parameters["method"].kind is inspect.Parameter.KEYWORD_ONLY
     assert sig.parameters["max_work"].kind is inspect.Parameter.KEYWORD_ONLY
     assert sig.parameters["method"].default == "fitconnect"
     assert sig.parameters["denoise"].default is True
     assert sig.parameters["max_work"].default == 0
+    assert sig.parameters["schedule"].default == "tiled" == fitconnect.SCHEDULES[0]

@@ -217,7 +217,8 @@ def test_stats_is_a_dict_of_counters(method):
     stats = fitconnect.reconstruct(circle(40), method=method).stats
     assert isinstance(stats, dict)
     assert stats["method"] == method
-    for key in ("passes", "visits", "fits", "operations", "largest_neighbourhood", "duplicates", "threads"):
+    for key in ("passes", "visits", "fits", "operations", "largest_neighbourhood", "tiles", "duplicates",
+                "threads"):
         assert isinstance(stats[key], int) and stats[key] >= 0, key
     assert isinstance(stats["pass_cap_hit"], bool) and stats["seconds"] >= 0
     phases = stats["phases"]
@@ -318,6 +319,27 @@ def test_ref_open_ends_is_the_same_on_small_inputs_and_type_checked():
     assert ref.stats["passes"] == ours.stats["passes"]
     with pytest.raises(TypeError, match="ref_open_ends must be a bool"):
         fitconnect.reconstruct(points, ref_open_ends=1)
+
+
+def test_schedule_reaches_the_core_and_is_checked():
+    # Up to 8,192 points the input is one tile and the tiled schedule visits as REF does; a
+    # larger input is cut into tiles (stats["tiles"]), and REF's schedule reports none.
+    rng = np.random.default_rng(4)
+    t = rng.uniform(0, 2 * np.pi, 3000)
+    small = np.column_stack([np.cos(t), np.sin(t)])
+    tiled = fitconnect.reconstruct(small)
+    ref = fitconnect.reconstruct(small, schedule="reference")
+    assert [c.indices.tolist() for c in tiled.curves] == [c.indices.tolist() for c in ref.curves]
+    assert tiled.stats["visits"] == ref.stats["visits"]
+    assert (tiled.stats["tiles"], ref.stats["tiles"]) == (1, 0)
+    t = rng.uniform(0, 2 * np.pi, 20000)
+    large = fitconnect.reconstruct(np.column_stack([np.cos(t), np.sin(t)]))
+    assert large.stats["tiles"] >= 3
+    assert len(large.curves) == 1 and large.curves[0].closed
+    with pytest.raises(ValueError, match="unknown schedule 'ref'"):
+        fitconnect.reconstruct(small, schedule="ref")
+    with pytest.raises(TypeError, match="schedule must be a str"):
+        fitconnect.reconstruct(small, schedule=1)
 
 
 def test_max_passes_stops_the_loop_and_says_so():

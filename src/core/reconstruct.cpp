@@ -79,7 +79,16 @@ Connection run_fitconnect(const NeighborIndex& index, const SpatialOrder& order,
     out.residuals.resize(n);
     return out;
   }
-  auto schedule = make_schedule(options.schedule, n, options.max_passes, order.rank, order.unrank);
+  // The schedule's keys: the work-set index (REF's order), or that order tile by tile.
+  std::vector<std::uint32_t> tiled_key, tiled_unkey;
+  const bool tiled = options.schedule == Schedule::tiled;
+  if (tiled) {
+    make_tiled_visit_order(order, tiled_key, tiled_unkey);
+    stats.tiles = order.tile_start.size();
+  }
+  auto schedule = make_schedule(options.schedule, n, options.max_passes,
+                                tiled ? std::span<const std::uint32_t>(tiled_key) : order.rank,
+                                tiled ? std::span<const std::uint32_t>(tiled_unkey) : order.unrank);
   ConnectState st(index, std::move(schedule), order.rank, order.unrank);
   st.bound_open_ends = options.bound_open_ends;
   const unsigned threads = resolve_threads(options.threads);

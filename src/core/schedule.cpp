@@ -89,7 +89,10 @@ void ReferenceSchedule::pending_in_order(std::vector<std::uint32_t>& out) const 
 std::unique_ptr<VisitSchedule> make_schedule(Schedule kind, std::size_t n, std::uint64_t max_passes,
                                              std::span<const std::uint32_t> rank,
                                              std::span<const std::uint32_t> unrank) {
+  // Both are REF's passes; they differ only in the keys (the caller's permutation: the work-set
+  // index, or it tile by tile, spatial_order.h).
   switch (kind) {
+    case Schedule::tiled:
     case Schedule::reference: break;
   }
   return std::make_unique<ReferenceSchedule>(n, max_passes, rank, unrank);

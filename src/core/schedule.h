@@ -90,7 +90,9 @@ class ReferenceSchedule final : public VisitSchedule {
   std::uint32_t successor_ = 0;  // fixed before the current visit
 };
 
-/// A schedule for Options::schedule over n points, all initially pending.
+/// A schedule for Options::schedule over n points, all initially pending. Both kinds are REF's
+/// passes; `rank`/`unrank` are the keys that order them: the work-set index for
+/// Schedule::reference, make_tiled_visit_order()'s keys for Schedule::tiled (spatial_order.h).
 std::unique_ptr<VisitSchedule> make_schedule(Schedule kind, std::size_t n, std::uint64_t max_passes,
                                              std::span<const std::uint32_t> rank = {},
                                              std::span<const std::uint32_t> unrank = {});

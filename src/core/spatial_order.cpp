@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <utility>
 
 #include "core/geometry.h"
@@ -20,9 +21,47 @@ std::uint64_t spread_bits(std::uint32_t v) {
   return x;
 }
 
+using KeyedPoint = std::pair<std::uint64_t, std::uint32_t>;  // (Morton code, work-set index)
+
+/// The quadtree cells that hold at most tile_size of the sorted samples [lo, hi): their first
+/// indices, in Morton order. `level` is the number of bit pairs the cell's codes share.
+void split_into_cells(std::span<const KeyedPoint> keyed, std::size_t lo, std::size_t hi, int level,
+                      std::size_t tile_size, std::vector<std::uint32_t>& cell_start) {
+  if (hi - lo <= tile_size || level == 32) {  // small enough, or one finest cell
+    cell_start.push_back(static_cast<std::uint32_t>(lo));
+    return;
+  }
+  const int shift = 62 - 2 * level;
+  std::size_t a = lo;
+  for (std::uint64_t child = 0; child < 4 && a < hi; ++child) {
+    // The codes share their top `level` pairs, so the child pair is non-decreasing in [lo, hi).
+    const auto end = std::partition_point(keyed.begin() + static_cast<std::ptrdiff_t>(a),
+                                          keyed.begin() + static_cast<std::ptrdiff_t>(hi),
+                                          [&](const KeyedPoint& k) {
+                                            return ((k.first >> shift) & 3u) <= child;
+                                          });
+    const auto b = static_cast<std::size_t>(end - keyed.begin());
+    if (b > a) split_into_cells(keyed, a, b, level + 1, tile_size, cell_start);
+    a = b;
+  }
+}
+
+/// Consecutive cells merged while a tile stays within tile_size (fewer, fuller tiles: fewer
+/// places where one side of a curve is visited a whole tile before the other).
+std::vector<std::uint32_t> merge_cells(const std::vector<std::uint32_t>& cell_start, std::size_t n,
+                                       std::size_t tile_size) {
+  std::vector<std::uint32_t> tile_start;
+  for (std::size_t c = 0; c < cell_start.size(); ++c) {
+    const std::size_t cell_end = c + 1 < cell_start.size() ? cell_start[c + 1] : n;
+    if (tile_start.empty() || cell_end - tile_start.back() > tile_size)
+      tile_start.push_back(cell_start[c]);
+  }
+  return tile_start;
+}
+
 }  // namespace
 
-SpatialOrder make_spatial_order(std::span<const Point> points) {
+SpatialOrder make_spatial_order(std::span<const Point> points, std::size_t tile_size) {
   const std::size_t n = points.size();
   SpatialOrder order;
   order.rank.resize(n);
@@ -32,7 +71,7 @@ SpatialOrder make_spatial_order(std::span<const Point> points) {
   // One scale for both axes (cells stay square); halves avoid overflow of the extent.
   const double extent = std::max(0.5 * box.x1 - 0.5 * box.x0, 0.5 * box.y1 - 0.5 * box.y0);
   const double to_cell = extent > 0.0 ? 2147483647.0 / extent : 0.0;  // 2^31 - 1 cells per half
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(n);
+  std::vector<KeyedPoint> keyed(n);
   for (std::uint32_t i = 0; i < n; ++i) {
     auto cell = [&](double v, double lo) {
       return static_cast<std::uint32_t>(std::clamp((0.5 * v - 0.5 * lo) * to_cell, 0.0, 4294967295.0));
@@ -45,7 +84,26 @@ SpatialOrder make_spatial_order(std::span<const Point> points) {
     order.rank[j] = keyed[j].second;
     order.unrank[keyed[j].second] = j;
   }
+  std::vector<std::uint32_t> cell_start;
+  split_into_cells(keyed, 0, n, 0, std::max<std::size_t>(tile_size, 1), cell_start);
+  order.tile_start = merge_cells(cell_start, n, std::max<std::size_t>(tile_size, 1));
   return order;
+}
+
+void make_tiled_visit_order(const SpatialOrder& order, std::vector<std::uint32_t>& key,
+                            std::vector<std::uint32_t>& unkey) {
+  const std::size_t n = order.size();
+  unkey.resize(n);
+  key.resize(n);
+  for (std::size_t t = 0; t < order.tile_start.size(); ++t) {
+    const std::uint32_t lo = order.tile_start[t];
+    const std::uint32_t hi = t + 1 < order.tile_start.size() ? order.tile_start[t + 1]
+                                                             : static_cast<std::uint32_t>(n);
+    const auto first = unkey.begin() + lo, last = unkey.begin() + hi;
+    std::iota(first, last, lo);
+    std::sort(first, last, [&](std::uint32_t a, std::uint32_t b) { return order.rank[a] < order.rank[b]; });
+  }
+  for (std::uint32_t k = 0; k < n; ++k) key[unkey[k]] = k;
 }
 
 std::vector<Point> permute_points(std::span<const Point> points, const SpatialOrder& order) {

@@ -26,6 +26,20 @@ Method parse_method(const std::string& text) {
   throw InvalidInput("unknown method '" + text + "' (expected fitconnect or hnn-crust)");
 }
 
+std::string to_string(Schedule schedule) {
+  switch (schedule) {
+    case Schedule::tiled: return "tiled";
+    case Schedule::reference: return "reference";
+  }
+  return "unknown";
+}
+
+Schedule parse_schedule(const std::string& text) {
+  if (text == "tiled") return Schedule::tiled;
+  if (text == "reference") return Schedule::reference;
+  throw InvalidInput("unknown schedule '" + text + "' (expected tiled or reference)");
+}
+
 std::string version() { return FITCONNECT_VERSION; }
 
 }  // namespace fitconnect

@@ -135,6 +135,7 @@ std::string to_json(const Result& result, const WriteOptions& options) {
                       {"fits", s.fits},
                       {"operations", s.operations},
                       {"largest_neighbourhood", s.largest_neighbourhood},
+                      {"tiles", s.tiles},
                       {"pass_cap_hit", s.pass_cap_hit},
                       {"duplicates", s.duplicates},
                       {"threads", s.threads},
@@ -226,6 +227,8 @@ Result parse_result_json(std::string_view text, const std::string& name) {
   r.stats.operations = count(member(st, "operations", name, sw), name, sw + ".operations");
   if (const auto it = st.find("largest_neighbourhood"); it != st.end())  // optional: older files
     r.stats.largest_neighbourhood = count(*it, name, sw + ".largest_neighbourhood");
+  if (const auto it = st.find("tiles"); it != st.end())  // optional: older files
+    r.stats.tiles = count(*it, name, sw + ".tiles");
   r.stats.pass_cap_hit = boolean(member(st, "pass_cap_hit", name, sw), name, sw + ".pass_cap_hit");
   r.stats.duplicates = count(member(st, "duplicates", name, sw), name, sw + ".duplicates");
   r.stats.threads =
