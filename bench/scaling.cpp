@@ -43,8 +43,8 @@ constexpr const char* kUsage =
     "  --case LIST  circle, noisy-circle, spiral-outliers (default all three)\n"
     "  --seed S     RNG seed of the inputs (default 1)\n"
     "  --no-denoise Options::denoise = false\n"
-    "  --schedule S Options::schedule: tiled (the default) or reference (REF's order; the only\n"
-    "               one of revisions before the tiled schedule, which accept only this)\n"
+    "  --schedule S Options::schedule: tiled or reference (default: the library's default;\n"
+    "               revisions before the tiled schedule have only reference)\n"
     "  --json       one JSON document instead of the Markdown table\n";
 
 struct Args {
@@ -57,7 +57,7 @@ struct Args {
   std::vector<std::string> cases = bench::case_names();
   std::uint64_t seed = 1;
   bool denoise = true;
-  std::string schedule = "tiled";
+  std::string schedule;  // empty: the library's default
   bool json = false;
 };
 
@@ -84,6 +84,7 @@ std::uint64_t largest_neighbourhood(const S& s) {
 /// whose only order is REF's: there "reference" is their default and "tiled" an error.
 template <class O>
 void set_schedule(O& o, const std::string& name) {
+  if (name.empty()) return;  // the library's default
   if constexpr (requires(O& x) { decltype(x.schedule)::tiled; }) {
     o.schedule = name == "reference" ? decltype(o.schedule)::reference : decltype(o.schedule)::tiled;
   } else if (name != "reference") {
@@ -362,7 +363,7 @@ void print_markdown(const Machine& m, const Args& a, const std::vector<Row>& row
             << fmt("%.1f", m.ram_gib) << " GiB RAM, load average " << m.load << "\n"
             << "fitconnect " << version() << ", threads option " << a.threads
             << (a.threads == 0 ? " (all cores)" : "") << ", denoise " << (a.denoise ? "on" : "off")
-            << ", schedule " << a.schedule << ", seed " << a.seed << ", budget " << a.budget << " s, timeout " << a.timeout
+            << ", schedule " << (a.schedule.empty() ? "default" : a.schedule) << ", seed " << a.seed << ", budget " << a.budget << " s, timeout " << a.timeout
             << " s\n\n";
   std::cout << "| case | N | points | time (s) | CPU (s) | runs | peak RSS (MB) | passes | visits | fits | "
                "largest K | curves (closed) | on curves | removed |\n"
@@ -396,7 +397,8 @@ void print_json(const Machine& m, const Args& a, const std::vector<Row>& rows) {
             << ", \"load\": " << json_string(m.load) << "},\n \"version\": "
             << json_string(version()) << ", \"threads_option\": " << a.threads
             << ", \"denoise\": " << (a.denoise ? "true" : "false")
-            << ", \"schedule\": " << json_string(a.schedule) << ", \"seed\": " << a.seed
+            << ", \"schedule\": " << json_string(a.schedule.empty() ? "default" : a.schedule)
+            << ", \"seed\": " << a.seed
             << ",\n \"rows\": [";
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const Row& r = rows[i];
