@@ -252,6 +252,7 @@ fitconnect_add_test(fitconnect_data_test fitconnect_data_test.cpp)
 fitconnect_add_test(connect_stages_test connect_stages_test.cpp)
 fitconnect_add_test(blend_test blend_test.cpp)
 fitconnect_add_test(spatial_order_test spatial_order_test.cpp)
+fitconnect_add_test(huge_pages_test huge_pages_test.cpp)
 fitconnect_add_test(work_set_test work_set_test.cpp)
 fitconnect_add_test(pass_fits_test pass_fits_test.cpp)
 

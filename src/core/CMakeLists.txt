@@ -1,6 +1,7 @@
 # The algorithm stages (namespace fitconnect::detail). core depends on nothing else of ours.
 target_sources(fitconnect PRIVATE
   types.cpp
+  huge_pages.cpp
   work_set.cpp
   spatial_order.cpp
   neighbors.cpp

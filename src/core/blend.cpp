@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/geometry.h"
+#include "core/huge_pages.h"
 #include "core/parallel.h"
 
 namespace fitconnect::detail {
@@ -30,9 +31,9 @@ std::vector<Point> blend_positions(std::span<const Point> pts, const std::vector
                                    const Links& links, const std::vector<PointFit>& fit,
                                    unsigned threads, std::span<const std::uint32_t> sum_order) {
   const std::size_t n = pts.size();
-  std::vector<Point> sum(n, {0.0, 0.0});
-  std::vector<double> weight(n, 0.0);
-  std::vector<char> frozen(n, 0);
+  std::vector<Point> sum = large_vector<Point>(n, Point{0.0, 0.0});
+  std::vector<double> weight = large_vector<double>(n, 0.0);
+  std::vector<char> frozen = large_vector<char>(n, char{0});
   // 1. Initialisation.
   for (std::uint32_t k = 0; k < n; ++k) {
     if (fixed_by_corner(state, links, k)) {
@@ -45,11 +46,11 @@ std::vector<Point> blend_positions(std::span<const Point> pts, const std::vector
   // 2. Every CURVE owner contributes to each sample of its neighbourhood. The intersections are
   // computed in parallel per owner into an owner-major table; they are then added in ascending
   // owner order (sum_order), so the sums are bit-identical whatever the thread count (ALGORITHM.md §10).
-  std::vector<std::size_t> offset(n + 1, 0);
+  std::vector<std::size_t> offset = large_vector<std::size_t>(n + 1, std::size_t{0});
   for (std::uint32_t i = 0; i < n; ++i)
     offset[i + 1] = offset[i] + (state[i] == State::curve && fit[i].exists() ? fit[i].size() - 1 : 0);
-  std::vector<Point> contribution(offset[n]);
-  std::vector<char> has(offset[n], 0);
+  std::vector<Point> contribution = large_vector<Point>(offset[n]);
+  std::vector<char> has = large_vector<char>(offset[n], char{0});
   parallel_for(n, threads, [&](std::size_t begin, std::size_t end) {
     for (std::size_t ii = begin; ii < end; ++ii) {
       const auto i = static_cast<std::uint32_t>(ii);
@@ -127,9 +128,9 @@ std::vector<Point> blend_positions(std::span<const Point> pts, const std::vector
       }
   }
   // 3. The mean of the contributions, or the raw sample.
-  std::vector<Point> out(pts.begin(), pts.end());
+  std::vector<Point> out = large_vector<Point>(n);
   for (std::uint32_t k = 0; k < n; ++k)
-    if (!frozen[k] && weight[k] > 0.0) out[k] = (1.0 / weight[k]) * sum[k];
+    out[k] = !frozen[k] && weight[k] > 0.0 ? (1.0 / weight[k]) * sum[k] : pts[k];
   return out;
 }
 

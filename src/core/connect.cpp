@@ -309,17 +309,17 @@ ConnectState::ConnectState(const NeighborIndex& idx, std::unique_ptr<VisitSchedu
                            std::span<const std::uint32_t> order_unrank)
     : index(idx),
       points(idx.points()),
-      knn(idx.size()),
-      fit(idx.size()),
-      state(idx.size(), State::unvisited),
-      links(idx.size(), {kNone, kNone}),
+      knn(large_vector<GrowingNeighbors>(idx.size())),
+      fit(large_vector<PointFit>(idx.size())),
+      state(large_vector<State>(idx.size(), State::unvisited)),
+      links(large_vector<std::array<std::uint32_t, 2>>(idx.size(), std::array{kNone, kNone})),
       referrers(idx.size()),
       pending(std::move(schedule)),
       rank(order_rank) {
   affected.set_order(order_rank, order_unrank);
-  side_marks.stamp.assign(idx.size(), 0);
-  chain_marks.stamp.assign(idx.size(), 0);
-  waits_at_bound.assign(idx.size(), 0);
+  side_marks.stamp = large_vector<std::uint32_t>(idx.size(), 0u);
+  chain_marks.stamp = large_vector<std::uint32_t>(idx.size(), 0u);
+  waits_at_bound = large_vector<std::uint8_t>(idx.size(), std::uint8_t{0});
 }
 
 namespace {

@@ -14,6 +14,7 @@
 
 #include "core/curves.h"
 #include "core/fit_state.h"
+#include "core/huge_pages.h"
 #include "core/neighbors.h"
 #include "core/schedule.h"
 
@@ -106,7 +107,11 @@ class AffectedSet {
 /// those of its neighbours close together); the rest are chained in one pool.
 class ReferrerLists {
  public:
-  explicit ReferrerLists(std::size_t n) : inline_(n), count_(n, 0), head_(n, kNone), tail_(n, kNone) {}
+  explicit ReferrerLists(std::size_t n)
+      : inline_(large_vector<std::array<std::uint32_t, kInline>>(n)),
+        count_(large_vector<std::uint8_t>(n, std::uint8_t{0})),
+        head_(large_vector<std::uint32_t>(n, kNone)),
+        tail_(large_vector<std::uint32_t>(n, kNone)) {}
   /// Records that p's neighbourhood now holds q.
   void add(std::uint32_t q, std::uint32_t p) {
     if (count_[q] < kInline) {

@@ -15,6 +15,7 @@
 #include "core/curves.h"
 #include "core/geometry.h"
 #include "core/hnn_crust.h"
+#include "core/huge_pages.h"
 #include "core/neighbors.h"
 #include "core/parallel.h"
 #include "core/spatial_order.h"
@@ -122,19 +123,19 @@ Connection run_fitconnect(const NeighborIndex& index, const SpatialOrder& order,
     lap(t);  // the visit loop's time is booked by the caller
     const std::vector<Point> blended =
         blend_positions(st.points, st.state, st.links, st.fit, threads, order.unrank);
-    out.blended.resize(n);
+    out.blended = large_vector<Point>(n);
     for (std::uint32_t i = 0; i < n; ++i) out.blended[order.rank[i]] = blended[i];
     stats.phases.denoise += lap(t);
   }
   // The residuals read every fit's neighbours too: also in the spatial numbering (no allocation
   // in the loop: it runs on worker threads).
-  out.residuals.resize(n);
+  out.residuals = large_vector<FitResiduals>(n);
   parallel_for(n, threads, [&](std::size_t begin, std::size_t end) {
     for (auto i = static_cast<std::uint32_t>(begin); i < end; ++i)
       if (st.fit[i].exists()) out.residuals[order.rank[i]] = fit_residuals(st.fit[i], st.points, i);
   });
   out.links = links_to_work(st.links, order);
-  out.state.resize(n);
+  out.state = large_vector<State>(n);
   for (std::uint32_t i = 0; i < n; ++i) {
     out.state[order.rank[i]] = st.state[i];
     for (std::uint32_t& x : st.fit[i].side.all()) x = order.rank[x];
@@ -213,7 +214,7 @@ Result reconstruct(std::span<const Point> input, const Options& options) {
 
   // Per-sample data in the caller's indices; duplicates point at their representative.
   const auto n = static_cast<std::uint32_t>(input.size());
-  result.samples.resize(n);
+  result.samples = large_vector<Sample>(n);
   parallel_for(n, threads, [&](std::size_t begin, std::size_t end) {
     for (auto i = static_cast<std::uint32_t>(begin); i < end; ++i) {
       Sample& s = result.samples[i];

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "core/geometry.h"
+#include "core/huge_pages.h"
 
 namespace fitconnect::detail {
 namespace {
@@ -64,14 +65,14 @@ std::vector<std::uint32_t> merge_cells(const std::vector<std::uint32_t>& cell_st
 SpatialOrder make_spatial_order(std::span<const Point> points, std::size_t tile_size) {
   const std::size_t n = points.size();
   SpatialOrder order;
-  order.rank.resize(n);
-  order.unrank.resize(n);
+  order.rank = large_vector<std::uint32_t>(n);
+  order.unrank = large_vector<std::uint32_t>(n);
   if (n == 0) return order;
   const Bounds box = bounds_of(points);
   // One scale for both axes (cells stay square); halves avoid overflow of the extent.
   const double extent = std::max(0.5 * box.x1 - 0.5 * box.x0, 0.5 * box.y1 - 0.5 * box.y0);
   const double to_cell = extent > 0.0 ? 2147483647.0 / extent : 0.0;  // 2^31 - 1 cells per half
-  std::vector<KeyedPoint> keyed(n);
+  std::vector<KeyedPoint> keyed = large_vector<KeyedPoint>(n);
   for (std::uint32_t i = 0; i < n; ++i) {
     auto cell = [&](double v, double lo) {
       return static_cast<std::uint32_t>(std::clamp((0.5 * v - 0.5 * lo) * to_cell, 0.0, 4294967295.0));
@@ -93,8 +94,8 @@ SpatialOrder make_spatial_order(std::span<const Point> points, std::size_t tile_
 void make_tiled_visit_order(const SpatialOrder& order, std::vector<std::uint32_t>& key,
                             std::vector<std::uint32_t>& unkey) {
   const std::size_t n = order.size();
-  unkey.resize(n);
-  key.resize(n);
+  unkey = large_vector<std::uint32_t>(n);
+  key = large_vector<std::uint32_t>(n);
   for (std::size_t t = 0; t < order.tile_start.size(); ++t) {
     const std::uint32_t lo = order.tile_start[t];
     const std::uint32_t hi = t + 1 < order.tile_start.size() ? order.tile_start[t + 1]
@@ -107,13 +108,13 @@ void make_tiled_visit_order(const SpatialOrder& order, std::vector<std::uint32_t
 }
 
 std::vector<Point> permute_points(std::span<const Point> points, const SpatialOrder& order) {
-  std::vector<Point> out(order.size());
+  std::vector<Point> out = large_vector<Point>(order.size());
   for (std::size_t i = 0; i < out.size(); ++i) out[i] = points[order.rank[i]];
   return out;
 }
 
 Links links_to_work(const Links& links, const SpatialOrder& order) {
-  Links out(links.size(), {kNone, kNone});
+  Links out = large_vector<std::array<std::uint32_t, 2>>(links.size(), std::array{kNone, kNone});
   for (std::size_t i = 0; i < links.size(); ++i)
     out[order.rank[i]] = {order.to_work(links[i][0]), order.to_work(links[i][1])};
   return out;

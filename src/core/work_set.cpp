@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/geometry.h"
+#include "core/huge_pages.h"
 #include "fitconnect/errors.h"
 
 namespace fitconnect::detail {
@@ -26,7 +27,7 @@ void validate_input(std::span<const Point> input, std::uint64_t max_points) {
 WorkSet make_work_set(std::span<const Point> input) {
   WorkSet w;
   const auto n = static_cast<std::uint32_t>(input.size());
-  w.unique_of.assign(n, 0);
+  w.unique_of = large_vector<std::uint32_t>(n, 0u);
   if (n == 0) return w;
   const Bounds box = bounds_of(input);
   // Scale by a power of two near the bounding-box diagonal, without translating: multiplying by
@@ -60,8 +61,13 @@ WorkSet make_work_set(std::span<const Point> input) {
   };
   std::size_t slots = 16;
   while (slots < 2 * static_cast<std::size_t>(n)) slots *= 2;
-  std::vector<std::uint32_t> table(slots, Sample::none);
-  std::vector<std::uint32_t> representative(n);
+  std::vector<std::uint32_t> table = large_vector<std::uint32_t>(slots, Sample::none);
+  std::vector<std::uint32_t> representative = large_vector<std::uint32_t>(n);
+  // Room for every point (exact duplicates are rare), advised before the appends touch it.
+  w.original.reserve(n);
+  advise_huge_pages(w.original.data(), n * sizeof(std::uint32_t));
+  w.points.reserve(n);
+  advise_huge_pages(w.points.data(), n * sizeof(Point));
   for (std::uint32_t i = 0; i < n; ++i) {
     std::size_t at = hash(input[i]) & (slots - 1);
     while (table[at] != Sample::none && !(input[table[at]] == input[i]))

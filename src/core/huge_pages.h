@@ -1,0 +1,33 @@
+// Large arrays on transparent huge pages. A run over 10^6 samples first touches some 140,000
+// fresh 4 KB pages, and on this kind of virtual machine each such page fault costs about 5 µs
+// (0.7 s of a 4.6 s run; docs/performance.md, eighth round). Linux in its THP "madvise" mode
+// (Debian's default) backs memory with 2 MB pages only where the program asks for it, before the
+// memory is first touched: large_vector() reserves a buffer, asks, and only then fills it.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+namespace fitconnect::detail {
+
+/// Buffers smaller than this are left alone (they would hold at most one whole huge page).
+inline constexpr std::size_t kHugePageMinBytes = std::size_t{4} << 20;
+
+/// Asks the kernel to back the whole 2 MB pages inside [p, p + bytes) with huge pages. Advice
+/// only: it takes effect for pages not yet touched, does nothing below kHugePageMinBytes or off
+/// Linux, and never fails.
+void advise_huge_pages(const void* p, std::size_t bytes);
+
+/// std::vector<T>(n, fill...) whose buffer, when it is large, is advised before it is filled.
+template <class T, class... Fill>
+std::vector<T> large_vector(std::size_t n, const Fill&... fill) {
+  std::vector<T> v;
+  if (n >= kHugePageMinBytes / sizeof(T)) {
+    v.reserve(n);
+    advise_huge_pages(v.data(), n * sizeof(T));
+  }
+  v.resize(n, fill...);
+  return v;
+}
+
+}  // namespace fitconnect::detail
