@@ -31,10 +31,11 @@ class PassFits {
   /// How planned fits get made: by the helper thread, or all at once by start_pass() itself (a
   /// deterministic mode for tests of the hand-over; no thread, no speed-up).
   enum class Mode { helper_thread, synchronous };
-  /// Fits smaller than `min_size` points are left to the visit. Measured (docs/performance.md):
-  /// on the paper's files, whose fits are mostly below 100 points, handing fits over cost more
-  /// than it saved; from about 10^3 points a fit is worth it (open ends, noisy spurs).
-  explicit PassFits(const ConnectState& st, std::size_t min_size = 1024,
+  /// Fits smaller than `min_size` points are left to the visit. Measured (docs/performance.md,
+  /// third and eighth rounds): on the paper's files, whose fits are mostly below 100 points,
+  /// handing every fit over cost more than it saved; from 256 points the open ends and outliers
+  /// gain (spiral with outliers 10^5: 0.56× the time of 1,024, 512 0.75×), and 128 costs CPU.
+  explicit PassFits(const ConnectState& st, std::size_t min_size = 256,
                     Mode mode = Mode::helper_thread);
   ~PassFits();
   PassFits(const PassFits&) = delete;
