@@ -29,7 +29,8 @@ enum class Schedule {
   /// into spatial tiles of at most 8,192 (quadtree cells along a Morton curve), and a pass visits
   /// the tiles one after another, each in index order. The same visits as `reference` on inputs
   /// of up to 8,192 samples (one tile); on larger ones a pass sweeps memory once instead of
-  /// jumping at every visit (10^6 random-order samples: about 1.5× faster).
+  /// jumping at every visit (10^6 random-order samples: the visit loop about twice as fast, the
+  /// whole run 1.2–1.4×; docs/performance.md, eighth round).
   tiled,
   reference,  ///< REF's passes over all pending points in index order.
 };
