@@ -137,13 +137,6 @@ TEST(SpatialOrder, HnnCrustIsUnchangedByTheRenumbering) {
   EXPECT_EQ(links_to_work(hnn_crust(permuted.index), permuted.order), hnn_crust(plain));
 }
 
-/// Tile t of `order` as [first, last) internal indices.
-std::pair<std::uint32_t, std::uint32_t> tile_range(const SpatialOrder& order, std::size_t t) {
-  const auto end = t + 1 < order.tile_start.size() ? order.tile_start[t + 1]
-                                                   : static_cast<std::uint32_t>(order.size());
-  return {order.tile_start[t], end};
-}
-
 TEST(SpatialOrder, TilesAreCompactRunsOfAtMostTheTileSize) {
   const auto pts = test::noisy_circle_at_random_angles(5000, 0.01, 4);
   const std::size_t tile_size = 256;
@@ -154,7 +147,7 @@ TEST(SpatialOrder, TilesAreCompactRunsOfAtMostTheTileSize) {
   EXPECT_GE(order.tile_start.size(), 5000 / tile_size);
   double diagonals = 0;
   for (std::size_t t = 0; t < order.tile_start.size(); ++t) {
-    const auto [lo, hi] = tile_range(order, t);
+    const std::uint32_t lo = order.tile_start[t], hi = order.tile_end(t);
     ASSERT_LT(lo, hi) << "tile " << t << " is empty";
     ASSERT_LE(hi - lo, tile_size) << "tile " << t;
     double x0 = 9, x1 = -9, y0 = 9, y1 = -9;
@@ -188,7 +181,7 @@ TEST(SpatialOrder, TiledVisitOrderIsTheWorkSetOrderInsideEachTile) {
     ASSERT_EQ(key.size(), pts.size());
     for (std::uint32_t i = 0; i < pts.size(); ++i) ASSERT_EQ(unkey[key[i]], i);
     for (std::size_t t = 0; t < order.tile_start.size(); ++t) {
-      const auto [lo, hi] = tile_range(order, t);
+      const std::uint32_t lo = order.tile_start[t], hi = order.tile_end(t);
       for (std::uint32_t k = lo; k < hi; ++k) {
         ASSERT_GE(unkey[k], lo) << "a key leaves its tile";
         ASSERT_LT(unkey[k], hi) << "a key leaves its tile";

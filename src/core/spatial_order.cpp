@@ -85,9 +85,10 @@ SpatialOrder make_spatial_order(std::span<const Point> points, std::size_t tile_
     order.rank[j] = keyed[j].second;
     order.unrank[keyed[j].second] = j;
   }
+  const std::size_t tile_capacity = std::max<std::size_t>(tile_size, 1);
   std::vector<std::uint32_t> cell_start;
-  split_into_cells(keyed, 0, n, 0, std::max<std::size_t>(tile_size, 1), cell_start);
-  order.tile_start = merge_cells(cell_start, n, std::max<std::size_t>(tile_size, 1));
+  split_into_cells(keyed, 0, n, 0, tile_capacity, cell_start);
+  order.tile_start = merge_cells(cell_start, n, tile_capacity);
   return order;
 }
 
@@ -97,9 +98,7 @@ void make_tiled_visit_order(const SpatialOrder& order, std::vector<std::uint32_t
   unkey = large_vector<std::uint32_t>(n);
   key = large_vector<std::uint32_t>(n);
   for (std::size_t t = 0; t < order.tile_start.size(); ++t) {
-    const std::uint32_t lo = order.tile_start[t];
-    const std::uint32_t hi = t + 1 < order.tile_start.size() ? order.tile_start[t + 1]
-                                                             : static_cast<std::uint32_t>(n);
+    const std::uint32_t lo = order.tile_start[t], hi = order.tile_end(t);
     const auto first = unkey.begin() + lo, last = unkey.begin() + hi;
     std::iota(first, last, lo);
     std::sort(first, last, [&](std::uint32_t a, std::uint32_t b) { return order.rank[a] < order.rank[b]; });

@@ -27,6 +27,11 @@ struct SpatialOrder {
   /// is [tile_start[t], tile_start[t + 1]) (the last one ends at size()).
   std::vector<std::uint32_t> tile_start;
 
+  /// One past the last internal index of tile t.
+  [[nodiscard]] std::uint32_t tile_end(std::size_t t) const {
+    return t + 1 < tile_start.size() ? tile_start[t + 1] : static_cast<std::uint32_t>(size());
+  }
+
   [[nodiscard]] std::size_t size() const { return rank.size(); }
   /// Work-set index of internal index i (kNone stays kNone).
   [[nodiscard]] std::uint32_t to_work(std::uint32_t i) const { return i == kNone ? kNone : rank[i]; }
