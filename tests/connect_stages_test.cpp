@@ -50,6 +50,65 @@ TEST(FitState, SideListsRunOutwardFromPAlongTheArc) {
   EXPECT_EQ(f.size(), 6u);
 }
 
+/// K(p) by brute force: every other sample by (squared distance, index).
+std::vector<std::uint32_t> by_distance(const std::vector<Point>& pts, std::uint32_t p) {
+  std::vector<std::uint32_t> v = all_but(p, pts.size());
+  std::stable_sort(v.begin(), v.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return squared_distance(pts[a], pts[p]) < squared_distance(pts[b], pts[p]);
+  });
+  return v;
+}
+
+// An outlier of its own fit: p beside the middle of a long arc projects inside it (Condition 3
+// holds) but lies far off the circle its neighbours sit on. Flagged only on conforming fits of
+// kFitOutlierMinSize points or more, never for a point of the arc itself (noise-free: residuals
+// of rounding size) nor for a point inside the noise band of a noisy arc.
+TEST(FitState, APointFarOutsideItsOwnFitIsAnOutlierOfIt) {
+  auto arc_with = [](std::size_t m, Point p, double noise, std::uint64_t seed) {
+    std::vector<Point> pts{p};
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (std::size_t i = 0; i < m; ++i) {
+      const double a = -0.5 + static_cast<double>(i) / static_cast<double>(m - 1);
+      const double r = 1.0 + noise * u(rng);
+      pts.push_back({r * std::cos(a), r * std::sin(a)});
+    }
+    return pts;
+  };
+  {  // 40 arc samples, p 0.2 outside the middle: conforming, and an outlier of that fit
+    const auto pts = arc_with(40, {1.2, 0.001}, 0.0, 1);
+    const PointFit f = make_fit(pts, 0, by_distance(pts, 0));
+    EXPECT_TRUE(f.conforming);
+    EXPECT_TRUE(f.p_is_outlier);
+    EXPECT_TRUE(is_fit_outlier(f.circle, pts, 0, by_distance(pts, 0)));
+  }
+  {  // the same with 20 arc samples: too small a fit to judge (kFitOutlierMinSize)
+    const auto pts = arc_with(20, {1.2, 0.001}, 0.0, 1);
+    const PointFit f = make_fit(pts, 0, by_distance(pts, 0));
+    ASSERT_LT(f.size(), kFitOutlierMinSize);
+    EXPECT_TRUE(f.conforming);
+    EXPECT_FALSE(f.p_is_outlier);
+  }
+  {  // p on the noise-free arc: its residual is a rounding
+    auto pts = arc_with(40, {1.0, 0.0}, 0.0, 1);
+    pts[0] = {std::cos(0.013), std::sin(0.013)};
+    const PointFit f = make_fit(pts, 0, by_distance(pts, 0));
+    EXPECT_TRUE(f.conforming);
+    EXPECT_FALSE(f.p_is_outlier);
+  }
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {  // p at the edge of a noise band of +-0.05
+    const auto pts = arc_with(40, {1.05, 0.001}, 0.05, seed);
+    const PointFit f = make_fit(pts, 0, by_distance(pts, 0));
+    EXPECT_FALSE(f.p_is_outlier) << "seed " << seed;
+  }
+  {  // a non-conforming fit is not judged: p beyond the end of the arc
+    const auto pts = arc_with(40, {1.2 * std::cos(0.8), 1.2 * std::sin(0.8)}, 0.0, 1);
+    const PointFit f = make_fit(pts, 0, by_distance(pts, 0));
+    EXPECT_FALSE(f.conforming);
+    EXPECT_FALSE(f.p_is_outlier);
+  }
+}
+
 // Oracle for the side lists: a stable sort of K(p) by CircleFit::coordinate() (atan2), p first
 // among ties, read outward. Noisy arcs, scattered clusters and exact ties (repeated positions).
 TEST(FitState, SideOrderMatchesAStableSortByAngleAndLazyOrderingAgrees) {

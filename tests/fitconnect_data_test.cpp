@@ -235,4 +235,31 @@ TEST(SharedData, GrowthBoundsNeverChangeTheCurves) {
   EXPECT_GE(files, 25u);
 }
 
+// Removing outliers of their own fit (Options::remove_fit_outliers) is for outliers beside long
+// arcs of dense curves: on the paper's data no point is removed that way, and every shared file
+// gives exactly the curves, positions and operations of REF's Condition 3 alone.
+TEST(SharedData, OutlierRemovalNeverChangesTheCurves) {
+  if (!fs::exists(kData / "paper")) GTEST_SKIP() << "shared data not found at " << kData.string();
+  std::size_t files = 0;
+  for (const char* dir : {"paper", "synthetic"}) {
+    for (const auto& entry : fs::directory_iterator(kData / dir)) {
+      if (entry.path().extension() != ".txt") continue;
+      ++files;
+      const auto pts = load(entry.path(), std::string(dir) == "paper");
+      Options ref;
+      ref.remove_fit_outliers = false;
+      const Result r = reconstruct(pts), r_ref = reconstruct(pts, ref);
+      const std::string name = entry.path().filename().string();
+      EXPECT_EQ(r.stats.passes, r_ref.stats.passes) << name;
+      EXPECT_EQ(r.stats.operations, r_ref.stats.operations) << name;
+      ASSERT_EQ(r.curves.size(), r_ref.curves.size()) << name;
+      for (std::size_t c = 0; c < r.curves.size(); ++c) {
+        EXPECT_EQ(r.curves[c].indices, r_ref.curves[c].indices) << name << " curve " << c;
+        EXPECT_EQ(r.curves[c].points, r_ref.curves[c].points) << name << " curve " << c;
+      }
+    }
+  }
+  EXPECT_GE(files, 25u);
+}
+
 }  // namespace

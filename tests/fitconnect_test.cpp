@@ -217,7 +217,9 @@ TEST(FitConnect, TiledScheduleIsREFsOnOneTileAndAsCloseToTheTruthOnMany) {
 // parabola): the outliers of each group are each other's only pending neighbours. Under REF's rule
 // each waits for the others until they all have grown far (728 passes here), and meanwhile their
 // fits keep cutting the circle's links (2,320 of its 3,000 samples end on it). A point at its
-// growth bound that waits only for such neighbours no longer holds them up.
+// growth bound that waits only for such neighbours no longer holds them up. (The growth rule in
+// isolation: removing outliers of their own fit, Options::remove_fit_outliers, also shortens
+// REF's run here, to 465 passes, so it is off in both.)
 TEST(FitConnect, OutlierGroupsDoNotHoldEachOtherUp) {
   const std::size_t n = 3000;
   std::vector<Point> pts = circle(n, 1.0);
@@ -227,6 +229,7 @@ TEST(FitConnect, OutlierGroupsDoNotHoldEachOtherUp) {
   }
   for (int j = 0; j < 6; ++j) pts.push_back({-0.4 + 0.003 * j, -0.1 + 0.002 * j * j});
   Options bounded, ref;
+  bounded.remove_fit_outliers = ref.remove_fit_outliers = false;
   ref.bound_open_ends = false;
   const Result r = reconstruct(pts, bounded), r_ref = reconstruct(pts, ref);
   ASSERT_EQ(check_manifold(r, pts.size()), "");
@@ -242,6 +245,53 @@ TEST(FitConnect, OutlierGroupsDoNotHoldEachOtherUp) {
   EXPECT_GE(on_circle(r), on_circle(r_ref));
   EXPECT_GE(on_circle(r), n * 98 / 100);
   EXPECT_LT(2 * r.stats.passes, r_ref.stats.passes);
+}
+
+// A noise-free open spiral (two turns, 0.5 apart) with 1 % outliers spread over its box, in
+// random order. An outlier's neighbourhood soon is a long arc of the spiral beside it, whose fit
+// puts the outlier's projection inside the arc: Condition 3 holds although the outlier lies far
+// off the circle. Under REF's Condition 3 alone such outliers link (to each other or to a loose
+// end), and their large fits cut every piece of the spiral they hold that is not their own chain
+// (F6); the pieces relink across the gaps and lose samples as redundant (F5): a quarter of the
+// spiral on average. Removing outliers of their own fit keeps nearly all of it.
+TEST(FitConnect, OutliersBesideACurveAreRemovedInsteadOfCuttingIt) {
+  const std::size_t n = 5000, outliers = n / 100;
+  std::size_t kept_total = 0, kept_ref_total = 0, outliers_on_curves = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    std::vector<Point> pts;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double tau = 0.1 + 0.9 * static_cast<double>(i) / static_cast<double>(n - 1);
+      pts.push_back({tau * std::cos(4 * std::numbers::pi * tau), tau * std::sin(4 * std::numbers::pi * tau)});
+    }
+    std::mt19937_64 rng(seed);
+    for (std::size_t i = 0; i < outliers; ++i)
+      pts.push_back({-1 + 2 * uniform01(rng), -1 + 2 * uniform01(rng)});
+    const auto order = shuffle_order(pts.size(), seed);
+    const auto input = shuffled(pts, seed);
+    Options ref;
+    ref.remove_fit_outliers = false;
+    const Result r = reconstruct(input, Options{}), r_ref = reconstruct(input, ref);
+    ASSERT_EQ(check_manifold(r, input.size()), "") << "seed " << seed;
+    ASSERT_EQ(check_manifold(r_ref, input.size()), "") << "seed " << seed;
+    auto spiral_on_curves = [&](const Result& res, std::size_t* stray) {
+      std::size_t on = 0;
+      for (const Curve& c : res.curves)
+        for (std::uint32_t i : c.indices) {
+          if (order[i] < n) ++on;
+          else if (stray) ++*stray;
+        }
+      return on;
+    };
+    const std::size_t kept = spiral_on_curves(r, &outliers_on_curves);
+    const std::size_t kept_ref = spiral_on_curves(r_ref, nullptr);
+    EXPECT_GE(kept, n * 9 / 10) << "seed " << seed;
+    EXPECT_GE(kept, kept_ref) << "seed " << seed;
+    kept_total += kept;
+    kept_ref_total += kept_ref;
+  }
+  EXPECT_GE(kept_total, 4 * n * 95 / 100);
+  EXPECT_GE(kept_total, kept_ref_total + 4 * n / 10);  // a tenth of the spiral more, at least
+  EXPECT_LE(outliers_on_curves, 4 * outliers / 10);
 }
 
 TEST(FitConnect, OpenQuarterArcStaysOpenWithBothEndsFound) {

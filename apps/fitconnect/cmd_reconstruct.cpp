@@ -27,6 +27,7 @@ struct ReconstructArgs {
   bool quiet = false;
   bool progress = false;
   bool ref_open_ends = false;
+  bool ref_outliers = false;
   std::uint64_t max_points = Options{}.max_points;
   std::uint64_t max_work = 0;
   std::uint64_t max_passes = Options{}.max_passes;
@@ -77,6 +78,7 @@ int run(const ReconstructArgs& a) {
   options.max_passes = a.max_passes;
   options.threads = a.threads;
   options.bound_open_ends = !a.ref_open_ends;
+  options.remove_fit_outliers = !a.ref_outliers;
   options.schedule = parse_schedule(a.schedule);
   // Progress on standard error (share of samples settled), for long runs: when stderr is a
   // terminal, or forced with --progress. The line is cleared when the run ends.
@@ -189,6 +191,12 @@ Action add_reconstruct_command(CLI::App& app) {
                "what blocks them (noise loops, termini out of reach), and let groups of outliers wait "
                "for each other. For comparisons with REF; "
                "the same result on the paper's data, much slower on large noisy inputs.");
+  sub->add_flag("--ref-outliers", args->ref_outliers,
+               "Let a point that lies far outside its own fitted circle (more than 10 times "
+               "farther than the median of its 31 or more fitted neighbours) conform, link and "
+               "cut the curve beside it, as the authors' program does, instead of removing it as "
+               "an outlier. For comparisons with REF; the same result on the paper's data, a "
+               "quarter of a dense curve lost beside 1 % outliers.");
   sub->add_option("--schedule", args->schedule,
                   "Visit order of the FitConnect loop: tiled (the default: REF's passes, made "
                   "tile by tile over spatial tiles of up to 8,192 points; the same result as "

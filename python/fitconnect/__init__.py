@@ -131,6 +131,7 @@ def reconstruct(
     max_work: int = 0,
     max_passes: int = 99999,
     ref_open_ends: bool = False,
+    ref_outliers: bool = False,
     schedule: str = "tiled",
 ) -> Result:
     """Reconstructs the curves through a set of unordered 2D samples.
@@ -153,6 +154,11 @@ def reconstruct(
             as the authors' program does, instead of stopping them at 1,024 neighbours and
             clearing what blocks them (noise loops, termini out of reach). For comparisons with
             REF: the same result on the paper's data, much slower on large noisy inputs.
+        ref_outliers: let a point that lies far outside its own fitted circle (more than 10
+            times farther than the median of its 31 or more fitted neighbours) conform, link and
+            cut the curve beside it, as the authors' program does, instead of removing it as an
+            outlier. For comparisons with REF: the same result on the paper's data; beside 1 %
+            outliers a dense curve loses about a quarter of its samples.
         schedule: the visit order of the FitConnect loop. ``"tiled"`` (the default) makes REF's
             passes tile by tile over spatial tiles of up to 8,192 points: the same result as
             ``"reference"`` on inputs of up to 8,192 points, faster on large ones.
@@ -186,6 +192,8 @@ def reconstruct(
         raise ValueError(f"max_passes must be >= 1, got {max_passes}")
     if not isinstance(ref_open_ends, (bool, np.bool_)):
         raise TypeError(f"ref_open_ends must be a bool, got {type(ref_open_ends).__name__}")
+    if not isinstance(ref_outliers, (bool, np.bool_)):
+        raise TypeError(f"ref_outliers must be a bool, got {type(ref_outliers).__name__}")
     if not isinstance(schedule, str):
         raise TypeError(
             f"schedule must be a str, one of {SCHEDULES}, got {type(schedule).__name__}"
@@ -199,6 +207,7 @@ def reconstruct(
         int(max_work),
         int(max_passes),
         bool(ref_open_ends),
+        bool(ref_outliers),
         schedule,
     )
 

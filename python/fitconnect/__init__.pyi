@@ -37,6 +37,7 @@ def reconstruct(
     max_work: int = 0,
     max_passes: int = 99999,
     ref_open_ends: bool = False,
+    ref_outliers: bool = False,
     schedule: str = "tiled",
 ) -> Result:
     """Reconstructs the curves through a set of unordered 2D samples ((N, 2) array-like)."""

@@ -81,6 +81,7 @@ def reconstruct(
     max_work: int = 0,
     max_passes: int = 99999,
     ref_open_ends: bool = False,
+    ref_outliers: bool = False,
     schedule: str = "tiled",
 ) -> Result:
     """Unchecked core call: points must be C-contiguous float64 of shape (N, 2)."""

@@ -91,6 +91,7 @@ def test_reconstruct_signature_is_keyword_only_after_points():
         "max_work",
         "max_passes",
         "ref_open_ends",
+        "ref_outliers",
         "schedule",
     ]
     assert sig.parameters["method"].kind is inspect.Parameter.KEYWORD_ONLY

@@ -321,6 +321,29 @@ def test_ref_open_ends_is_the_same_on_small_inputs_and_type_checked():
         fitconnect.reconstruct(points, ref_open_ends=1)
 
 
+def test_ref_outliers_reaches_the_core_and_is_checked():
+    # A noise-free open spiral (two turns, 0.5 apart) with 1 % outliers in its box, shuffled:
+    # REF's Condition 3 lets outliers beside the spiral conform, link and cut it; removing the
+    # outliers of their own fit keeps nearly all of it on the curve.
+    n = 5000
+    tau = np.linspace(0.1, 1.0, n)
+    spiral = np.column_stack([tau * np.cos(4 * np.pi * tau), tau * np.sin(4 * np.pi * tau)])
+    rng = np.random.default_rng(2)
+    points = np.vstack([spiral, rng.uniform(-1.0, 1.0, (n // 100, 2))])
+    order = rng.permutation(len(points))
+    points = points[order]
+
+    def spiral_on_curves(r):
+        return sum(int(np.count_nonzero(order[c.indices] < n)) for c in r.curves)
+
+    ours = fitconnect.reconstruct(points)
+    ref = fitconnect.reconstruct(points, ref_outliers=True)
+    assert spiral_on_curves(ours) >= 0.95 * n  # 4,964 of 5,000
+    assert spiral_on_curves(ours) > spiral_on_curves(ref) + n // 10  # REF's rule: 3,426
+    with pytest.raises(TypeError, match="ref_outliers must be a bool"):
+        fitconnect.reconstruct(points, ref_outliers="yes")
+
+
 def test_schedule_reaches_the_core_and_is_checked():
     # Up to 8,192 points the input is one tile and the tiled schedule visits as REF does; a
     # larger input is cut into tiles (stats["tiles"]), and REF's schedule reports none.

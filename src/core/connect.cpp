@@ -484,6 +484,17 @@ void visit(ConnectState& st, std::uint32_t p) {
     st.set_state(p, st.fit[p].conforming ? State::conforming : State::nonconforming);
   }
   st.counters.operations += st.fit[p].size();
+  // An outlier of its own fit (a deviation from REF, docs/algorithm.md "Outliers of their own
+  // fit"): its projection lies inside a neighbourhood that is a good fit of some curve, so
+  // Condition 3 holds, but p itself lies far outside it. Linked, its fit would cut that curve
+  // (F6) wherever it is not p's own chain; kept pending, it would only grow. It is removed.
+  if (grew && st.remove_fit_outliers && st.fit[p].p_is_outlier) {
+    if (st.degree(p) > 0) unlink_all(st, p);
+    st.set_state(p, State::removed);
+    st.affected.insert(p);
+    propagate(st);  // I
+    return;
+  }
 
   if (!grew) {
     // A bounded open end first clears what blocks it and stays pending; otherwise D.

@@ -198,6 +198,9 @@ PointFit make_fit(std::span<const Point> points, std::uint32_t p,
         fit.conforming = conforming_with_ends(fit, points, p, t0, t1);
     }
   }
+  // Only a fit that conforms can let p link (and, with a link, cut the curves it holds: F6).
+  if (fit.conforming && fit.size() >= kFitOutlierMinSize)
+    fit.p_is_outlier = is_fit_outlier(c, points, p, neighbours);
   if (order == SideOrder::always || fit.conforming) {
     sort_list(fit.side[0], {below.data(), count0}, OutwardL0{});
     sort_list(fit.side[1], {above.data(), count1}, OutwardL1{});
@@ -223,6 +226,19 @@ void order_sides(PointFit& fit, std::span<const Point> points, std::uint32_t p) 
 }
 
 double outward_key(const CircleFit& circle, Point p, Point q) { return order_key(circle, p, q); }
+
+bool is_fit_outlier(const CircleFit& circle, std::span<const Point> points, std::uint32_t p,
+                    std::span<const std::uint32_t> neighbours) {
+  if (!circle.valid || neighbours.empty()) return false;
+  const double own = std::abs(circle.residual(points[p]));
+  // A distance of rounding size is no evidence (samples exactly on a circle or a line).
+  if (!(own > 1e-9 * distance(points[p], points[neighbours.back()]))) return false;
+  // own > factor x the median |residual| of the neighbours, without sorting them.
+  std::size_t closer = 0;
+  for (std::uint32_t q : neighbours)
+    if (kFitOutlierFactor * std::abs(circle.residual(points[q])) < own) ++closer;
+  return 2 * closer > neighbours.size();
+}
 
 bool is_conforming(const PointFit& fit, std::span<const Point> points, std::uint32_t p) {
   if (!fit.circle.valid || fit.side[0].empty() || fit.side[1].empty()) return false;

@@ -48,6 +48,10 @@ struct PointFit {
   /// the fitted neighbours (p excluded), each list ordered outward from p along the arc (§4.2).
   SideLists side;
   bool conforming = false;  ///< Condition 3 holds (§4.3)
+  /// p lies far outside this fit, which is otherwise a good one: a conforming fit of
+  /// kFitOutlierMinSize points or more in which more than half of p's neighbours lie within a
+  /// tenth of p's distance to the circle (see is_fit_outlier()). Not evaluated on other fits.
+  bool p_is_outlier = false;
   /// The side lists are in outward order. A non-conforming fit made with SideOrder::if_conforming
   /// has them in kNN order (same members) until order_sides(): most such fits are rejected at once.
   bool ordered = true;
@@ -61,6 +65,23 @@ struct PointFit {
   /// True once a fit exists (a fitted point always has at least one neighbour).
   [[nodiscard]] bool exists() const { return circle.valid; }
 };
+
+/// The smallest fit (1 + |L0| + |L1|) on which make_fit() tests whether p is an outlier of it:
+/// on smaller ones the median residual says little (and the paper's data then changes: 16 moves
+/// three fits there, 32 none; docs/algorithm.md "Outliers of their own fit").
+inline constexpr std::size_t kFitOutlierMinSize = 32;
+/// p is an outlier of its fit when its distance to the circle is more than this many times that
+/// of the median fitted neighbour.
+inline constexpr double kFitOutlierFactor = 10.0;
+
+/// \brief Whether p lies far outside the fit of {p} ∪ neighbours: its distance to the circle
+/// (or line) is more than kFitOutlierFactor times that of more than half of its neighbours, and
+/// more than a rounding error (1e-9 of its distance to the farthest neighbour). Paper §4.3
+/// (Condition 3) tests only that p's projection lies inside the fitted arc, which an outlier
+/// beside a curve passes as soon as its neighbourhood is a long enough piece of that curve.
+/// \param neighbours K(p), sorted by distance (p not included)
+bool is_fit_outlier(const CircleFit& circle, std::span<const Point> points, std::uint32_t p,
+                    std::span<const std::uint32_t> neighbours);
 
 /// When make_fit() puts the side lists in outward order: always, or only for a conforming fit.
 enum class SideOrder { always, if_conforming };

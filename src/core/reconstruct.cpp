@@ -92,6 +92,7 @@ Connection run_fitconnect(const NeighborIndex& index, const SpatialOrder& order,
                                 tiled ? std::span<const std::uint32_t>(tiled_unkey) : order.unrank);
   ConnectState st(index, std::move(schedule), order.rank, order.unrank);
   st.bound_open_ends = options.bound_open_ends;
+  st.remove_fit_outliers = options.remove_fit_outliers;
   const unsigned threads = resolve_threads(options.threads);
   prefetch_neighbours(st, threads);
   stats.phases.neighbours += lap(t);
