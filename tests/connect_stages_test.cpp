@@ -60,9 +60,9 @@ std::vector<std::uint32_t> by_distance(const std::vector<Point>& pts, std::uint3
 }
 
 // An outlier of its own fit: p beside the middle of a long arc projects inside it (Condition 3
-// holds) but lies far off the circle its neighbours sit on. Flagged only on conforming fits of
-// kFitOutlierMinSize points or more, never for a point of the arc itself (noise-free: residuals
-// of rounding size) nor for a point inside the noise band of a noisy arc.
+// holds) but lies far off the circle its neighbours sit on. Flagged on fits of
+// kFitOutlierMinSize points or more, conforming or not, never for a point of the arc itself
+// (noise-free: residuals of rounding size) nor for a point inside the noise band of a noisy arc.
 TEST(FitState, APointFarOutsideItsOwnFitIsAnOutlierOfIt) {
   auto arc_with = [](std::size_t m, Point p, double noise, std::uint64_t seed) {
     std::vector<Point> pts{p};
@@ -101,8 +101,16 @@ TEST(FitState, APointFarOutsideItsOwnFitIsAnOutlierOfIt) {
     const PointFit f = make_fit(pts, 0, by_distance(pts, 0));
     EXPECT_FALSE(f.p_is_outlier) << "seed " << seed;
   }
-  {  // a non-conforming fit is not judged: p beyond the end of the arc
-    const auto pts = arc_with(40, {1.2 * std::cos(0.8), 1.2 * std::sin(0.8)}, 0.0, 1);
+  {  // a non-conforming fit is judged too: p off the arc beyond its end (the open end of a chain
+     // of outliers beside a curve)
+    const auto pts = arc_with(40, {1.1 * std::cos(0.6), 1.1 * std::sin(0.6)}, 0.0, 1);
+    const PointFit f = make_fit(pts, 0, by_distance(pts, 0));
+    EXPECT_FALSE(f.conforming);
+    EXPECT_TRUE(f.p_is_outlier);
+  }
+  {  // ... but not the end sample of the arc itself
+    auto pts = arc_with(40, {1.0, 0.0}, 0.0, 1);
+    pts[0] = {std::cos(0.52), std::sin(0.52)};
     const PointFit f = make_fit(pts, 0, by_distance(pts, 0));
     EXPECT_FALSE(f.conforming);
     EXPECT_FALSE(f.p_is_outlier);

@@ -192,11 +192,12 @@ Action add_reconstruct_command(CLI::App& app) {
                "for each other. For comparisons with REF; "
                "the same result on the paper's data, much slower on large noisy inputs.");
   sub->add_flag("--ref-outliers", args->ref_outliers,
-               "Let a point that lies far outside its own fitted circle (more than 10 times "
-               "farther than the median of its 31 or more fitted neighbours) conform, link and "
-               "cut the curve beside it, as the authors' program does, instead of removing it as "
-               "an outlier. For comparisons with REF; the same result on the paper's data, a "
-               "quarter of a dense curve lost beside 1 % outliers.");
+               "Keep a point that lies far outside its own fitted circle (more than 10 times "
+               "farther than the median of its 31 or more fitted neighbours), as the authors' "
+               "program does, instead of removing it as an outlier: it may conform, link and cut "
+               "the curve beside it, or grow into a curve of outliers. For comparisons with REF; "
+               "the same result on the paper's data, a quarter of a dense curve lost beside 1 % "
+               "outliers.");
   sub->add_option("--schedule", args->schedule,
                   "Visit order of the FitConnect loop: tiled (the default: REF's passes, made "
                   "tile by tile over spatial tiles of up to 8,192 points; the same result as "

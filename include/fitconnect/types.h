@@ -64,11 +64,12 @@ struct Options {
   /// growth into a linear one.
   /// false: REF's rule, ends grow until K holds the whole input (for comparison).
   bool bound_open_ends = true;
-  /// Remove a pending point whose refit conforms (its projection lies inside the fitted arc) but
-  /// which lies far outside that fit: more than 10 times farther from the circle than the median
-  /// of its 31 or more fitted neighbours (docs/algorithm.md "Outliers of their own fit"). REF
-  /// lets such an outlier beside a curve link and cut the curve; never the case on the paper's
-  /// data (no shared file changes). false: REF's Condition 3 alone (for comparison).
+  /// Remove a pending point that lies far outside its own refit: more than 10 times farther from
+  /// the circle than the median of its 31 or more fitted neighbours (docs/algorithm.md "Outliers
+  /// of their own fit"). REF lets such an outlier beside a curve conform (its projection lies
+  /// inside the arc), link and cut the curve, and outliers that linked among themselves grow into
+  /// curves of their own; never the case on the paper's data (no shared file changes).
+  /// false: REF's rules (for comparison).
   bool remove_fit_outliers = true;
   /// Called now and then with the fraction of samples settled (0..1), from the calling thread.
   std::function<void(double)> progress;

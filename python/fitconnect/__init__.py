@@ -154,11 +154,12 @@ def reconstruct(
             as the authors' program does, instead of stopping them at 1,024 neighbours and
             clearing what blocks them (noise loops, termini out of reach). For comparisons with
             REF: the same result on the paper's data, much slower on large noisy inputs.
-        ref_outliers: let a point that lies far outside its own fitted circle (more than 10
-            times farther than the median of its 31 or more fitted neighbours) conform, link and
-            cut the curve beside it, as the authors' program does, instead of removing it as an
-            outlier. For comparisons with REF: the same result on the paper's data; beside 1 %
-            outliers a dense curve loses about a quarter of its samples.
+        ref_outliers: keep a point that lies far outside its own fitted circle (more than 10
+            times farther than the median of its 31 or more fitted neighbours), as the authors'
+            program does, instead of removing it as an outlier: it may conform, link and cut the
+            curve beside it, or grow into a curve of outliers. For comparisons with REF: the same
+            result on the paper's data; beside 1 % outliers a dense curve loses about a quarter
+            of its samples.
         schedule: the visit order of the FitConnect loop. ``"tiled"`` (the default) makes REF's
             passes tile by tile over spatial tiles of up to 8,192 points: the same result as
             ``"reference"`` on inputs of up to 8,192 points, faster on large ones.

@@ -485,9 +485,10 @@ void visit(ConnectState& st, std::uint32_t p) {
   }
   st.counters.operations += st.fit[p].size();
   // An outlier of its own fit (a deviation from REF, docs/algorithm.md "Outliers of their own
-  // fit"): its projection lies inside a neighbourhood that is a good fit of some curve, so
-  // Condition 3 holds, but p itself lies far outside it. Linked, its fit would cut that curve
-  // (F6) wherever it is not p's own chain; kept pending, it would only grow. It is removed.
+  // fit"): its neighbourhood is a good fit of some curve, but p itself lies far outside it. If
+  // the fit conforms (p's projection lies inside the arc), p would link, and its fit would cut
+  // that curve (F6) wherever it is not p's own chain; if not, p (an open end of a chain of
+  // outliers, say) would grow on to the bound and settle as a curve of its own. It is removed.
   if (grew && st.remove_fit_outliers && st.fit[p].p_is_outlier) {
     if (st.degree(p) > 0) unlink_all(st, p);
     st.set_state(p, State::removed);

@@ -175,7 +175,7 @@ struct ConnectState {
   PassFits* ahead = nullptr;  ///< fits made ahead on a helper thread (pass_fits.h), if any
   /// Options::bound_open_ends: linked open ends stop growing at kOpenEndGrowthFloor and more.
   bool bound_open_ends = true;
-  /// Options::remove_fit_outliers: a pending point whose new fit conforms but has it far outside
+  /// Options::remove_fit_outliers: a pending point whose new fit has it far outside
   /// (PointFit::p_is_outlier) is removed at once.
   bool remove_fit_outliers = true;
   /// Termini woken by a blocked open end (unblock_open_end()), each with that end: they grow at

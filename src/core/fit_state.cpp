@@ -198,9 +198,7 @@ PointFit make_fit(std::span<const Point> points, std::uint32_t p,
         fit.conforming = conforming_with_ends(fit, points, p, t0, t1);
     }
   }
-  // Only a fit that conforms can let p link (and, with a link, cut the curves it holds: F6).
-  if (fit.conforming && fit.size() >= kFitOutlierMinSize)
-    fit.p_is_outlier = is_fit_outlier(c, points, p, neighbours);
+  if (fit.size() >= kFitOutlierMinSize) fit.p_is_outlier = is_fit_outlier(c, points, p, neighbours);
   if (order == SideOrder::always || fit.conforming) {
     sort_list(fit.side[0], {below.data(), count0}, OutwardL0{});
     sort_list(fit.side[1], {above.data(), count1}, OutwardL1{});
@@ -233,10 +231,22 @@ bool is_fit_outlier(const CircleFit& circle, std::span<const Point> points, std:
   const double own = std::abs(circle.residual(points[p]));
   // A distance of rounding size is no evidence (samples exactly on a circle or a line).
   if (!(own > 1e-9 * distance(points[p], points[neighbours.back()]))) return false;
-  // own > factor x the median |residual| of the neighbours, without sorting them.
+  // own > factor x the median |residual| of the neighbours, without sorting them: count those
+  // within t = own / factor of the fit. On a circle that is R - t < |q - c| < R + t, compared
+  // in squares (no square root per point; large fits are the ones tested).
+  const double t = own / kFitOutlierFactor;
   std::size_t closer = 0;
-  for (std::uint32_t q : neighbours)
-    if (kFitOutlierFactor * std::abs(circle.residual(points[q])) < own) ++closer;
+  if (circle.is_line) {
+    for (std::uint32_t q : neighbours)
+      if (std::abs(circle.residual(points[q])) < t) ++closer;
+  } else {
+    const double lo = circle.radius > t ? (circle.radius - t) * (circle.radius - t) : -1.0;
+    const double hi = (circle.radius + t) * (circle.radius + t);
+    for (std::uint32_t q : neighbours) {
+      const double d2 = squared_distance(points[q], circle.center);
+      if (d2 > lo && d2 < hi) ++closer;
+    }
+  }
   return 2 * closer > neighbours.size();
 }
 

@@ -48,9 +48,9 @@ struct PointFit {
   /// the fitted neighbours (p excluded), each list ordered outward from p along the arc (§4.2).
   SideLists side;
   bool conforming = false;  ///< Condition 3 holds (§4.3)
-  /// p lies far outside this fit, which is otherwise a good one: a conforming fit of
-  /// kFitOutlierMinSize points or more in which more than half of p's neighbours lie within a
-  /// tenth of p's distance to the circle (see is_fit_outlier()). Not evaluated on other fits.
+  /// p lies far outside this fit: a fit of kFitOutlierMinSize points or more in which more than
+  /// half of p's neighbours lie within a tenth of p's distance to the circle (is_fit_outlier()).
+  /// Not evaluated on smaller fits.
   bool p_is_outlier = false;
   /// The side lists are in outward order. A non-conforming fit made with SideOrder::if_conforming
   /// has them in kNN order (same members) until order_sides(): most such fits are rejected at once.
