@@ -185,7 +185,9 @@ TEST(SpatialOrder, TiledVisitOrderIsTheWorkSetOrderInsideEachTile) {
       for (std::uint32_t k = lo; k < hi; ++k) {
         ASSERT_GE(unkey[k], lo) << "a key leaves its tile";
         ASSERT_LT(unkey[k], hi) << "a key leaves its tile";
-        if (k > lo) ASSERT_LT(order.rank[unkey[k - 1]], order.rank[unkey[k]]) << "tile " << t;
+        if (k > lo) {
+          ASSERT_LT(order.rank[unkey[k - 1]], order.rank[unkey[k]]) << "tile " << t;
+        }
       }
     }
     // One tile: exactly REF's order.
