@@ -117,6 +117,34 @@ TEST(FitState, APointFarOutsideItsOwnFitIsAnOutlierOfIt) {
   }
 }
 
+// make_fit() counts the neighbours near the circle in its one pass over the fitted points; the
+// oracle is is_fit_outlier() on the finished fit. Noisy arcs with a point at a random offset,
+// fits of 20-90 points (below kFitOutlierMinSize nothing is flagged), both answers occurring.
+TEST(FitState, TheOutlierFlagOfMakeFitIsIsFitOutlier) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::size_t flagged = 0, tested = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    const std::size_t m = 20 + static_cast<std::size_t>(trial % 71);
+    const double noise = (trial % 5) * 0.01, offset = 0.3 * u(rng) * u(rng);
+    std::vector<Point> pts{{(1.0 + offset) * std::cos(0.05 * u(rng)), 0.05 * u(rng)}};
+    for (std::size_t i = 0; i < m; ++i) {
+      const double a = 0.6 * u(rng), r = 1.0 + noise * u(rng);
+      pts.push_back({r * std::cos(a), r * std::sin(a)});
+    }
+    const auto k = by_distance(pts, 0);
+    const PointFit f = make_fit(pts, 0, k, SideOrder::if_conforming);
+    if (!f.circle.valid) continue;
+    const bool oracle = f.size() >= kFitOutlierMinSize && is_fit_outlier(f.circle, pts, 0, k);
+    EXPECT_EQ(f.p_is_outlier, oracle) << "trial " << trial;
+    tested += f.size() >= kFitOutlierMinSize ? 1 : 0;
+    flagged += oracle ? 1 : 0;
+  }
+  EXPECT_GT(tested, 300u);
+  EXPECT_GT(flagged, 50u);
+  EXPECT_LT(flagged, tested - 50);
+}
+
 // Oracle for the side lists: a stable sort of K(p) by CircleFit::coordinate() (atan2), p first
 // among ties, read outward. Noisy arcs, scattered clusters and exact ties (repeated positions).
 TEST(FitState, SideOrderMatchesAStableSortByAngleAndLazyOrderingAgrees) {

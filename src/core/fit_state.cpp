@@ -160,6 +160,20 @@ PointFit make_fit(std::span<const Point> points, std::uint32_t p,
   double far0_key = 0.0, far1_key = 0.0;
   double nearest_to_centre = std::numeric_limits<double>::infinity();
   const Point pc = gathered[0] - c.center;
+  // is_fit_outlier() on a large circle fit, counted on the way (the squared distance to the
+  // centre is computed for the centre test anyway): the neighbours whose squared distance to the
+  // centre lies in (lo, hi) are within own / kFitOutlierFactor of the circle.
+  const bool outlier_test = !c.is_line && n + 1 >= kFitOutlierMinSize;
+  double outlier_lo = 0.0, outlier_hi = -1.0;  // an empty band: nothing counts
+  if (outlier_test) {
+    const double own = std::abs(norm(pc) - c.radius);
+    if (own > 1e-9 * distance(gathered[0], gathered[n])) {
+      const double t = own / kFitOutlierFactor;
+      outlier_lo = c.radius > t ? (c.radius - t) * (c.radius - t) : -1.0;
+      outlier_hi = (c.radius + t) * (c.radius + t);
+    }
+  }
+  std::size_t within_band = 0;
   for (std::size_t j = 0; j < n; ++j) {
     double key;
     if (c.is_line) {
@@ -168,7 +182,9 @@ PointFit make_fit(std::span<const Point> points, std::uint32_t p,
       // order_key(), written out to share q - c with the centre test.
       const Point b = gathered[j + 1] - c.center;
       const double cr = cross(pc, b), dt = dot(pc, b), d = std::abs(cr) + std::abs(dt);
-      nearest_to_centre = std::min(nearest_to_centre, squared_norm(b));
+      const double b2 = squared_norm(b);
+      nearest_to_centre = std::min(nearest_to_centre, b2);
+      within_band += (b2 > outlier_lo) & (b2 < outlier_hi);
       const double u = d == 0.0 ? 0.0 : 1.0 - dt / d;
       key = d == 0.0 ? 0.0 : cr >= 0.0 ? u : -u;
     }
@@ -198,7 +214,9 @@ PointFit make_fit(std::span<const Point> points, std::uint32_t p,
         fit.conforming = conforming_with_ends(fit, points, p, t0, t1);
     }
   }
-  if (fit.size() >= kFitOutlierMinSize) fit.p_is_outlier = is_fit_outlier(c, points, p, neighbours);
+  if (outlier_test) fit.p_is_outlier = 2 * within_band > n;
+  else if (c.is_line && fit.size() >= kFitOutlierMinSize)
+    fit.p_is_outlier = is_fit_outlier(c, points, p, neighbours);
   if (order == SideOrder::always || fit.conforming) {
     sort_list(fit.side[0], {below.data(), count0}, OutwardL0{});
     sort_list(fit.side[1], {above.data(), count1}, OutwardL1{});
