@@ -207,58 +207,58 @@ TEST(SyntheticTopology, TJunctionFinishesWithAValidManifold) {
   EXPECT_GE(r.curves.size(), 1u);
 }
 
+/// Runs every shared data file with the default options and with `ref` and checks that both give
+/// the same curves (indices and positions), passes and operations; `extra(name, r, r_ref)` adds
+/// checks of its own. Returns the number of files (0: the data folder is absent).
+template <class Extra>
+std::size_t expect_same_curves_on_every_shared_file(const Options& ref, Extra extra) {
+  std::size_t files = 0;
+  for (const char* dir : {"paper", "synthetic"}) {
+    if (!fs::exists(kData / dir)) continue;
+    for (const auto& entry : fs::directory_iterator(kData / dir)) {
+      if (entry.path().extension() != ".txt") continue;
+      ++files;
+      const auto pts = load(entry.path(), std::string(dir) == "paper");
+      const Result r = reconstruct(pts), r_ref = reconstruct(pts, ref);
+      const std::string name = entry.path().filename().string();
+      EXPECT_EQ(r.stats.passes, r_ref.stats.passes) << name;
+      EXPECT_EQ(r.stats.operations, r_ref.stats.operations) << name;
+      extra(name, r, r_ref);
+      EXPECT_EQ(r.curves.size(), r_ref.curves.size()) << name;
+      if (r.curves.size() != r_ref.curves.size()) continue;
+      for (std::size_t c = 0; c < r.curves.size(); ++c) {
+        EXPECT_EQ(r.curves[c].indices, r_ref.curves[c].indices) << name << " curve " << c;
+        EXPECT_EQ(r.curves[c].points, r_ref.curves[c].points) << name << " curve " << c;
+      }
+    }
+  }
+  return files;
+}
+
 // The growth bounds (Options::bound_open_ends: the 1,024 floor, the 2,048 cap, outlier groups that
 // stop waiting for each other) are for inputs larger and noisier than the paper's: on every shared
 // file no neighbourhood comes near the floor, and the curves are exactly those of REF's rule.
 TEST(SharedData, GrowthBoundsNeverChangeTheCurves) {
   if (!fs::exists(kData / "paper")) GTEST_SKIP() << "shared data not found at " << kData.string();
-  std::size_t files = 0;
-  for (const char* dir : {"paper", "synthetic"}) {
-    for (const auto& entry : fs::directory_iterator(kData / dir)) {
-      if (entry.path().extension() != ".txt") continue;
-      ++files;
-      const auto pts = load(entry.path(), std::string(dir) == "paper");
-      Options ref;
-      ref.bound_open_ends = false;
-      const Result r = reconstruct(pts), r_ref = reconstruct(pts, ref);
-      const std::string name = entry.path().filename().string();
-      EXPECT_LT(r.stats.largest_neighbourhood, 1024u) << name;
-      EXPECT_EQ(r.stats.largest_neighbourhood, r_ref.stats.largest_neighbourhood) << name;
-      EXPECT_EQ(r.stats.operations, r_ref.stats.operations) << name;
-      ASSERT_EQ(r.curves.size(), r_ref.curves.size()) << name;
-      for (std::size_t c = 0; c < r.curves.size(); ++c) {
-        EXPECT_EQ(r.curves[c].indices, r_ref.curves[c].indices) << name << " curve " << c;
-        EXPECT_EQ(r.curves[c].points, r_ref.curves[c].points) << name << " curve " << c;
-      }
-    }
-  }
+  Options ref;
+  ref.bound_open_ends = false;
+  const std::size_t files = expect_same_curves_on_every_shared_file(
+      ref, [](const std::string& name, const Result& r, const Result& r_ref) {
+        EXPECT_LT(r.stats.largest_neighbourhood, 1024u) << name;
+        EXPECT_EQ(r.stats.largest_neighbourhood, r_ref.stats.largest_neighbourhood) << name;
+      });
   EXPECT_GE(files, 25u);
 }
 
 // Removing outliers of their own fit (Options::remove_fit_outliers) is for outliers beside long
 // arcs of dense curves: on the paper's data no point is removed that way, and every shared file
-// gives exactly the curves, positions and operations of REF's Condition 3 alone.
+// gives exactly the curves, positions and operations of REF's rules.
 TEST(SharedData, OutlierRemovalNeverChangesTheCurves) {
   if (!fs::exists(kData / "paper")) GTEST_SKIP() << "shared data not found at " << kData.string();
-  std::size_t files = 0;
-  for (const char* dir : {"paper", "synthetic"}) {
-    for (const auto& entry : fs::directory_iterator(kData / dir)) {
-      if (entry.path().extension() != ".txt") continue;
-      ++files;
-      const auto pts = load(entry.path(), std::string(dir) == "paper");
-      Options ref;
-      ref.remove_fit_outliers = false;
-      const Result r = reconstruct(pts), r_ref = reconstruct(pts, ref);
-      const std::string name = entry.path().filename().string();
-      EXPECT_EQ(r.stats.passes, r_ref.stats.passes) << name;
-      EXPECT_EQ(r.stats.operations, r_ref.stats.operations) << name;
-      ASSERT_EQ(r.curves.size(), r_ref.curves.size()) << name;
-      for (std::size_t c = 0; c < r.curves.size(); ++c) {
-        EXPECT_EQ(r.curves[c].indices, r_ref.curves[c].indices) << name << " curve " << c;
-        EXPECT_EQ(r.curves[c].points, r_ref.curves[c].points) << name << " curve " << c;
-      }
-    }
-  }
+  Options ref;
+  ref.remove_fit_outliers = false;
+  const std::size_t files = expect_same_curves_on_every_shared_file(
+      ref, [](const std::string&, const Result&, const Result&) {});
   EXPECT_GE(files, 25u);
 }
 
