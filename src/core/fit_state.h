@@ -67,8 +67,9 @@ struct PointFit {
 };
 
 /// The smallest fit (1 + |L0| + |L1|) on which make_fit() tests whether p is an outlier of it:
-/// on smaller ones the median residual says little (and the paper's data then changes: 16 moves
-/// three fits there, 32 none; docs/algorithm.md "Outliers of their own fit").
+/// on smaller ones the median residual says little (and the paper's data then changes: from 16
+/// points eight shared files do, from 24 or 32 none; docs/algorithm.md "Outliers of their own
+/// fit").
 inline constexpr std::size_t kFitOutlierMinSize = 32;
 /// p is an outlier of its fit when its distance to the circle is more than this many times that
 /// of the median fitted neighbour.
