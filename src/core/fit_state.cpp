@@ -75,6 +75,22 @@ void sort_nearly_sorted(std::span<Keyed> v, Less less) {
   }
 }
 
+/// The squared distances to the centre of a circle fit (radius R) of the neighbours that lie
+/// within own / kFitOutlierFactor of the circle: the open interval (lo, hi), empty when p's own
+/// distance to the circle `own` is only a rounding (at most 1e-9 of `reach`, p's distance to its
+/// farthest fitted neighbour). The test of is_fit_outlier(), shared with make_fit()'s pass.
+struct OutlierBand {
+  double lo = 0.0, hi = -1.0;  // empty
+};
+OutlierBand outlier_band(double radius, double own, double reach) {
+  OutlierBand band;
+  if (!(own > 1e-9 * reach)) return band;
+  const double t = own / kFitOutlierFactor;
+  band.lo = radius > t ? (radius - t) * (radius - t) : -1.0;
+  band.hi = (radius + t) * (radius + t);
+  return band;
+}
+
 /// |a - b| < limit, by squares where they cannot under- or overflow.
 bool closer_than(Point a, Point b, double limit) {
   const double l2 = limit * limit;
@@ -164,15 +180,9 @@ PointFit make_fit(std::span<const Point> points, std::uint32_t p,
   // centre is computed for the centre test anyway): the neighbours whose squared distance to the
   // centre lies in (lo, hi) are within own / kFitOutlierFactor of the circle.
   const bool outlier_test = !c.is_line && n + 1 >= kFitOutlierMinSize;
-  double outlier_lo = 0.0, outlier_hi = -1.0;  // an empty band: nothing counts
-  if (outlier_test) {
-    const double own = std::abs(norm(pc) - c.radius);
-    if (own > 1e-9 * distance(gathered[0], gathered[n])) {
-      const double t = own / kFitOutlierFactor;
-      outlier_lo = c.radius > t ? (c.radius - t) * (c.radius - t) : -1.0;
-      outlier_hi = (c.radius + t) * (c.radius + t);
-    }
-  }
+  const OutlierBand band = outlier_test ? outlier_band(c.radius, std::abs(norm(pc) - c.radius),
+                                                       distance(gathered[0], gathered[n]))
+                                        : OutlierBand{};
   std::size_t within_band = 0;
   for (std::size_t j = 0; j < n; ++j) {
     double key;
@@ -184,7 +194,7 @@ PointFit make_fit(std::span<const Point> points, std::uint32_t p,
       const double cr = cross(pc, b), dt = dot(pc, b), d = std::abs(cr) + std::abs(dt);
       const double b2 = squared_norm(b);
       nearest_to_centre = std::min(nearest_to_centre, b2);
-      within_band += (b2 > outlier_lo) & (b2 < outlier_hi);
+      within_band += (b2 > band.lo) & (b2 < band.hi);
       const double u = d == 0.0 ? 0.0 : 1.0 - dt / d;
       key = d == 0.0 ? 0.0 : cr >= 0.0 ? u : -u;
     }
@@ -247,22 +257,21 @@ bool is_fit_outlier(const CircleFit& circle, std::span<const Point> points, std:
                     std::span<const std::uint32_t> neighbours) {
   if (!circle.valid || neighbours.empty()) return false;
   const double own = std::abs(circle.residual(points[p]));
+  const double reach = distance(points[p], points[neighbours.back()]);
   // A distance of rounding size is no evidence (samples exactly on a circle or a line).
-  if (!(own > 1e-9 * distance(points[p], points[neighbours.back()]))) return false;
+  if (!(own > 1e-9 * reach)) return false;
   // own > factor x the median |residual| of the neighbours, without sorting them: count those
-  // within t = own / factor of the fit. On a circle that is R - t < |q - c| < R + t, compared
-  // in squares (no square root per point; large fits are the ones tested).
-  const double t = own / kFitOutlierFactor;
+  // within own / factor of the fit (on a circle: in squared distance to the centre, no square
+  // root per point).
   std::size_t closer = 0;
   if (circle.is_line) {
     for (std::uint32_t q : neighbours)
-      if (std::abs(circle.residual(points[q])) < t) ++closer;
+      if (std::abs(circle.residual(points[q])) < own / kFitOutlierFactor) ++closer;
   } else {
-    const double lo = circle.radius > t ? (circle.radius - t) * (circle.radius - t) : -1.0;
-    const double hi = (circle.radius + t) * (circle.radius + t);
+    const OutlierBand band = outlier_band(circle.radius, own, reach);
     for (std::uint32_t q : neighbours) {
       const double d2 = squared_distance(points[q], circle.center);
-      if (d2 > lo && d2 < hi) ++closer;
+      if (d2 > band.lo && d2 < band.hi) ++closer;
     }
   }
   return 2 * closer > neighbours.size();
