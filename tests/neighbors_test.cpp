@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <random>
@@ -238,6 +239,66 @@ TEST(NeighborIndex, RadiusHintNeverChangesTheList) {
         ASSERT_EQ(index.nearest_others(self, k, hint), expected)
             << "self " << self << " k " << k << " hint " << hint;
     }
+}
+
+TEST(NeighborIndex, RadiusStepNeverChangesTheList) {
+  // A query beside a dense curve, the case the step and the capped searches are for: every
+  // neighbour lies at nearly the same distance, so a hint or step far too wide makes the search
+  // stop at its cap and halve back. Steps from none to absurd, with hints from none to absurd,
+  // all give the oracle's list.
+  std::vector<Point> pts;
+  for (int i = 0; i < 20000; ++i) pts.push_back({i / 20000.0, 0.0});  // a line, spacing 5e-5
+  for (int i = 0; i < 40; ++i) pts.push_back({0.25 + 0.0125 * i, 0.3 + 0.001 * (i % 7)});
+  const NeighborIndex index(pts);
+  for (std::uint32_t self : {20000u, 20017u, 20039u, 5000u})
+    for (std::size_t k : {65u, 300u, 2000u}) {
+      const auto all = oracle(pts, pts[self], self);
+      const std::vector<std::uint32_t> expected = prefix(all, k);
+      const double right = std::sqrt(sq_dist(pts[self], pts[expected.back()]));
+      for (double hint : {0.0, right * 0.5, right, right * 1.01, right * 3.0, 1e300})
+        for (double step : {0.0, 1e-300, right * 1e-6, right * 0.01, right, 1e300,
+                            std::numeric_limits<double>::infinity()})
+          ASSERT_EQ(index.nearest_others(self, k, hint * hint, step), expected)
+              << "self " << self << " k " << k << " hint " << hint << " step " << step;
+    }
+}
+
+TEST(NeighborIndex, TiesBeyondTheSearchCapStillGiveTheList) {
+  // 3,000 copies of one point at distance 1 from the query, behind 100 nearer samples: no
+  // distance holds more than k but fewer than 3,100 of them, so the capped searches can only
+  // overflow or fall short, and the last, uncapped one must take the whole tie shell.
+  std::vector<Point> pts = random_points(100, 31, 0.5);
+  for (int i = 0; i < 3000; ++i) pts.push_back({1.0, 0.0});
+  const NeighborIndex index(pts);
+  const Point query{0.0, 0.0};
+  const auto all = oracle(pts, query);
+  for (std::size_t k : {101u, 150u, 1000u, 3099u})
+    for (double hint : {0.0, 0.25, 1.0, 4.0})
+      for (double step : {0.0, 1e-3, 0.1, 10.0})
+        ASSERT_EQ(index.nearest(query, k, hint, step), prefix(all, k))
+            << "k " << k << " hint " << hint << " step " << step;
+}
+
+TEST(GrowingNeighbors, AnOutlierBesideADenseCurveGrowsToTheOraclesList) {
+  // grow() one at a time from an outlier whose neighbours are first a few other outliers, then a
+  // dense line at a distance: each batch is fetched with the extrapolated step.
+  std::vector<Point> pts;
+  for (int i = 0; i < 30000; ++i) pts.push_back({i / 30000.0, 0.0});
+  std::mt19937_64 rng(7);
+  for (int i = 0; i < 30; ++i) pts.push_back({0.3 + 0.4 * test::uniform01(rng), 0.1 + 0.2 * test::uniform01(rng)});
+  const NeighborIndex index(pts);
+  for (std::uint32_t self : {30000u, 30011u, 30029u}) {
+    const auto others = oracle(pts, pts[self], self);
+    GrowingNeighbors g;
+    for (std::size_t k = 1; k <= 3000; ++k) {
+      ASSERT_TRUE(g.grow(index, self));
+      if (k % 97 == 0 || k == 3000 || (k & (k - 1)) == 0) {
+        const auto list = g.list();
+        ASSERT_EQ(std::vector<std::uint32_t>(list.begin(), list.end()), prefix(others, k))
+            << "self " << self << " k " << k;
+      }
+    }
+  }
 }
 
 }  // namespace

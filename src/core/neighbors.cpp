@@ -1,6 +1,8 @@
 // The only file that includes nanoflann (Debian's 1.4.3 API).
 #include "core/neighbors.h"
 
+#include "core/geometry.h"
+
 #include <algorithm>
 #include <cmath>
 #include <nanoflann.hpp>
@@ -18,6 +20,26 @@ struct Cloud {
   template <class BBox>
   bool kdtree_get_bbox(BBox&) const {
     return false;
+  }
+};
+/// nanoflann's radius result set, stopping the search once it holds more than `cap` samples.
+struct CappedRadiusSet {
+  double radius;  // squared; nanoflann's test is strict
+  std::size_t cap;
+  std::vector<std::pair<std::uint32_t, double>>& matches;
+  bool overflow = false;
+  CappedRadiusSet(double r, std::size_t c, std::vector<std::pair<std::uint32_t, double>>& m)
+      : radius(r), cap(c), matches(m) {
+    matches.clear();
+  }
+  void init() { matches.clear(); }
+  [[nodiscard]] std::size_t size() const { return matches.size(); }
+  [[nodiscard]] bool full() const { return true; }
+  [[nodiscard]] double worstDist() const { return radius; }
+  bool addPoint(double dist, std::uint32_t index) {
+    if (dist < radius) matches.emplace_back(index, dist);
+    overflow = matches.size() > cap;
+    return !overflow;  // false stops the search
   }
 };
 using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>,
@@ -44,14 +66,14 @@ NeighborIndex::~NeighborIndex() = default;
 NeighborIndex::NeighborIndex(NeighborIndex&&) noexcept = default;
 NeighborIndex& NeighborIndex::operator=(NeighborIndex&&) noexcept = default;
 
-std::vector<std::uint32_t> NeighborIndex::nearest(Point query, std::size_t k,
-                                                  double radius_hint) const {
+std::vector<std::uint32_t> NeighborIndex::nearest(Point query, std::size_t k, double radius_hint,
+                                                  double radius_step) const {
   const std::size_t n = points_.size();
   k = std::min(k, n);
   std::vector<std::uint32_t> out;
   if (k == 0) return out;
   const double q[2] = {query.x, query.y};
-  if (k > 64) return nearest_by_radius(query, k, radius_hint);
+  if (k > 64) return nearest_by_radius(query, k, radius_hint, radius_step);
   // Ask for one more than needed: if the extra one is strictly farther than the k-th, the k
   // nearest are unambiguous; otherwise collect the whole tie shell by a radius search.
   const std::size_t m = std::min(k + 1, n);
@@ -88,28 +110,56 @@ std::vector<std::uint32_t> NeighborIndex::nearest(Point query, std::size_t k,
 }
 
 std::vector<std::uint32_t> NeighborIndex::nearest_by_radius(Point query, std::size_t k,
-                                                            double radius_hint) const {
+                                                            double radius_hint,
+                                                            double radius_step) const {
   // nanoflann's k-NN result set inserts by shifting (O(k) per point, O(k^2) per query), so large
-  // batches are collected by radius searches of doubling radius instead and sorted once.
+  // batches are collected by radius searches of growing radius instead and sorted once.
   const double q[2] = {query.x, query.y};
   const std::size_t n = points_.size();
-  double radius = radius_hint / 4.0;  // the loop below widens before each search
-  if (!(radius > 0.0) || !std::isfinite(radius)) {
-    // Start from the distance of the 64th neighbour, a cheap k-NN query.
+  double distance = std::sqrt(radius_hint), step = radius_step;
+  // With a step, the distance grows by step, 2 step, 4 step, ... from the hint; without one
+  // (or without a usable hint) each try doubles it.
+  bool additive = step > 0.0 && std::isfinite(step) && distance > 0.0 && std::isfinite(distance);
+  if (!(distance > 0.0) || !std::isfinite(distance)) {
+    // Start from twice the distance of the 64th neighbour, a cheap k-NN query.
     const std::size_t m = std::min<std::size_t>(64, n);
     std::vector<std::uint32_t> idx(m);
     std::vector<double> d2(m);
     impl_->tree.knnSearch(q, m, idx.data(), d2.data());
-    radius = std::max(d2[m - 1], std::numeric_limits<double>::min());
+    distance = 2.0 * std::sqrt(std::max(d2[m - 1], std::numeric_limits<double>::min()));
+    additive = false;
   }
+  // At least a thousandth of the distance, so that a tiny step reaches any extent in a few tries.
+  if (additive) step = std::max(step, 1e-3 * distance);
+  // A search costs as much as it finds, and a guess can be far too wide (an outlier beside a
+  // dense curve: 35,000 samples within a distance guessed for 64). So a search stops once it has
+  // found `cap` samples, and the distance is halved back towards the last one that held too few.
+  // Ties that no distance separates (many samples at one distance) end the capped tries: the
+  // last search is uncapped.
+  const std::size_t cap = 4 * k + 64;
+  constexpr int kCappedTries = 24;
+  double too_few = 0.0, too_many = std::numeric_limits<double>::infinity();
   std::vector<std::pair<std::uint32_t, double>> matches;
-  nanoflann::SearchParams params;
-  params.sorted = false;
-  while (true) {
-    radius *= 4.0;  // squared radius: doubles the distance
-    matches.clear();
-    impl_->tree.radiusSearch(q, radius, matches, params);
+  for (int tries = 0;; ++tries) {
+    const bool capped = tries < kCappedTries;
+    CappedRadiusSet found(distance * distance, capped ? cap : n, matches);
+    impl_->tree.findNeighbors(found, q, nanoflann::SearchParams());
+    if (found.overflow) {
+      too_many = distance;
+      distance = too_few > 0.0 ? 0.5 * (too_few + too_many) : 0.25 * too_many;
+      continue;
+    }
     if (matches.size() > k || matches.size() == n) break;
+    too_few = distance;
+    if (too_many < std::numeric_limits<double>::infinity()) {
+      // More than cap > k samples lie strictly within too_many: the uncapped try goes there.
+      distance = tries + 1 < kCappedTries ? 0.5 * (too_few + too_many) : too_many;
+    } else if (additive) {
+      distance += step;
+      step *= 2.0;
+    } else {
+      distance *= 2.0;
+    }
   }
   std::vector<std::pair<double, std::uint32_t>> cand(matches.size());
   for (std::size_t i = 0; i < matches.size(); ++i) {
@@ -130,11 +180,12 @@ std::vector<std::uint32_t> NeighborIndex::nearest_by_radius(Point query, std::si
 }
 
 std::vector<std::uint32_t> NeighborIndex::nearest_others(std::uint32_t self, std::size_t k,
-                                                         double radius_hint) const {
+                                                         double radius_hint,
+                                                         double radius_step) const {
   const std::size_t n = points_.size();
   k = std::min(k, n > 0 ? n - 1 : 0);
   if (k == 0) return {};
-  std::vector<std::uint32_t> out = nearest(points_[self], k + 1, radius_hint);
+  std::vector<std::uint32_t> out = nearest(points_[self], k + 1, radius_hint, radius_step);
   // If self is not among the k+1 nearest, k+1 duplicates of lower index precede it: drop the last.
   auto it = std::find(out.begin(), out.end(), self);
   if (it != out.end()) out.erase(it);
@@ -154,16 +205,23 @@ void GrowingNeighbors::ensure_cached(const NeighborIndex& index, std::uint32_t s
   if (k > cache_.size()) {
     const std::size_t fetch = std::min(std::max<std::size_t>({k, 2 * cache_.size(), 8}),
                                        index.size() - 1);
-    // Samples of a curve: the count grows about linearly with the distance, so the distance of
-    // the last cached neighbour scaled by fetch / cached (and 10 %) should hold them all in one
-    // radius search (a guess; too small costs another search, never a wrong list).
-    double hint = 0.0;
-    if (cache_.size() >= 16) {
-      const double ratio = 1.1 * static_cast<double>(fetch) / static_cast<double>(cache_.size());
-      const Point a = index.points()[self], b = index.points()[cache_.back()];
-      hint = ((a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y)) * ratio * ratio;
+    // Where the next radius search should reach (a guess; too small costs another search, never
+    // a wrong list): the count of the outer quarter of the cache, over the distance it spans,
+    // extrapolated linearly (and 10 % more). On a curve through the sample that is the distance
+    // of the last cached neighbour scaled by fetch / cached; on a curve passing at a distance
+    // (an outlier's neighbourhood), where all of them lie at nearly the same distance, it widens
+    // by little, where scaling the distance would take in a long arc of the curve.
+    double hint = 0.0, step = 0.0;
+    if (const std::size_t have = cache_.size(); have >= 16) {
+      const Point a = index.points()[self];
+      const double last = std::sqrt(squared_distance(a, index.points()[cache_.back()]));
+      const double quarter = std::sqrt(squared_distance(a, index.points()[cache_[have - have / 4]]));
+      step = 1.1 * (last - quarter) * static_cast<double>(fetch - have) /
+             static_cast<double>(have / 4);
+      if (last > 0.0 && std::isfinite(step)) hint = (last + step) * (last + step);
+      else step = 0.0;
     }
-    cache_ = index.nearest_others(self, fetch, hint);
+    cache_ = index.nearest_others(self, fetch, hint, step);
   }
 }
 

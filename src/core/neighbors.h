@@ -26,16 +26,21 @@ class NeighborIndex {
   [[nodiscard]] std::span<const Point> points() const { return points_; }
 
   /// The min(k, N) samples nearest to `query`, by (squared distance, index). `radius_hint`, if
-  /// > 0, is a guess at the squared distance that holds a little more than k samples (it only
-  /// saves searches for large k; the result is the same).
+  /// > 0, is a guess at the squared distance that holds a little more than k samples, and
+  /// `radius_step`, if > 0, how far (a distance) to widen it when it holds too few: each further
+  /// try widens twice as far as the one before (without a step, each try doubles the distance).
+  /// Both only decide where the radius searches of a large k start; the result is the same.
   [[nodiscard]] std::vector<std::uint32_t> nearest(Point query, std::size_t k,
-                                                   double radius_hint = 0.0) const;
+                                                   double radius_hint = 0.0,
+                                                   double radius_step = 0.0) const;
   /// The min(k, N - 1) samples nearest to sample `self`, self excluded (duplicates of it included).
   [[nodiscard]] std::vector<std::uint32_t> nearest_others(std::uint32_t self, std::size_t k,
-                                                          double radius_hint = 0.0) const;
+                                                          double radius_hint = 0.0,
+                                                          double radius_step = 0.0) const;
 
  private:
-  std::vector<std::uint32_t> nearest_by_radius(Point query, std::size_t k, double radius_hint) const;
+  std::vector<std::uint32_t> nearest_by_radius(Point query, std::size_t k, double radius_hint,
+                                               double radius_step) const;
   // The tie-breaking key of sample i, and back.
   [[nodiscard]] std::uint32_t key(std::uint32_t i) const { return rank_.empty() ? i : rank_[i]; }
   [[nodiscard]] std::uint32_t sample(std::uint32_t key) const {
