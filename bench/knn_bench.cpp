@@ -2,7 +2,10 @@
 // every sample, and growing K(p) one neighbour at a time as FitConnect's visit loop does (§4.1).
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <cstdint>
+#include <numbers>
+#include <random>
 #include <vector>
 
 #include "bench_inputs.h"
@@ -72,6 +75,34 @@ void BM_GrowToAll(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * (state.range(0) - 1));
 }
 BENCHMARK(BM_GrowToAll)->Arg(1000)->Arg(10'000)->Arg(100'000)->Unit(benchmark::kMillisecond);
+
+/// Outliers beside a dense curve, each K(p) grown by one to 2,048 (the growth cap of the visit
+/// loop): 100 points at 0.05 to 0.3 inside a noise-free circle of N samples. Their neighbours
+/// are a few other outliers, then an arc of the circle at nearly one distance, where a radius
+/// guessed by scaling the last distance takes in far more of the arc than asked for (the case of
+/// the spiral with outliers, docs/performance.md, tenth round). items = grow() calls.
+void BM_OutliersBesideACurve(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  auto pts = fitconnect::bench::random_circle(n, 1);
+  std::mt19937_64 rng(2);
+  constexpr std::uint32_t kOutliers = 100;
+  for (std::uint32_t i = 0; i < kOutliers; ++i) {
+    const double r = 0.7 + 0.25 * fitconnect::bench::uniform01(rng);
+    const double a = 2.0 * std::numbers::pi * fitconnect::bench::uniform01(rng);
+    pts.push_back({r * std::cos(a), r * std::sin(a)});
+  }
+  const NeighborIndex index(pts);
+  for (auto _ : state) {
+    for (std::uint32_t p = static_cast<std::uint32_t>(n); p < pts.size(); ++p) {
+      GrowingNeighbors list;
+      while (list.size() < 2048 && list.grow(index, p)) {
+      }
+      benchmark::DoNotOptimize(list.list().data());
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * kOutliers * 2048);
+}
+BENCHMARK(BM_OutliersBesideACurve)->Arg(100'000)->Arg(1'000'000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
