@@ -38,6 +38,11 @@ PassFits::~PassFits() {
 void PassFits::make(Job& job) const {
   try {
     job.fit = make_fit(points_, job.p, {job.neighbours, job.size}, SideOrder::if_conforming);
+    const auto l0 = job.fit.side[0], l1 = job.fit.side[1];
+    job.n0 = static_cast<std::uint32_t>(l0.size());
+    job.sides.assign(l0.begin(), l0.end());
+    job.sides.insert(job.sides.end(), l1.begin(), l1.end());
+    job.fit.side = SideLists();  // freed here, on the thread that allocated it
   } catch (...) {
     job.failed = true;  // the visit fits it itself (and meets the error there, if any)
   }
@@ -129,6 +134,8 @@ std::optional<PointFit> PassFits::claim(std::uint32_t p, std::size_t size) {
   std::optional<PointFit> out;
   if (job.size == size && !job.failed) {
     out = std::move(job.fit);
+    const std::span<const std::uint32_t> sides(job.sides);
+    out->side = SideLists(sides.first(job.n0), sides.subspan(job.n0));
     ++used_;
   }
   job.fit = PointFit{};

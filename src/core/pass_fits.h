@@ -32,11 +32,14 @@ class PassFits {
   /// deterministic mode for tests of the hand-over; no thread, no speed-up).
   enum class Mode { helper_thread, synchronous };
   /// Fits smaller than `min_size` points are left to the visit. Measured (docs/performance.md,
-  /// third and eighth rounds): on the paper's files, whose fits are mostly below 100 points,
-  /// handing every fit over cost more than it saved; from 256 points the open ends and outliers
-  /// gain (spiral with outliers 10^5: 0.56× the time of 1,024, 512 0.75×), and 128 costs CPU.
-  explicit PassFits(const ConnectState& st, std::size_t min_size = 256,
+  /// third, eighth and tenth rounds): from 256 points the open ends and outliers gain (spiral
+  /// with outliers 10^5: 0.56× the time of 1,024, 512 0.75×); on inputs of one tile (the
+  /// paper's files) fits from 16 points gain too (BUNNY about 0.8×), while on the noise-free
+  /// circle of 10^6 planning its many small fits cost 0.7 s more than they saved.
+  explicit PassFits(const ConnectState& st, std::size_t min_size = kLargeFitMinSize,
                     Mode mode = Mode::helper_thread);
+  static constexpr std::size_t kLargeFitMinSize = 256;
+  static constexpr std::size_t kOneTileMinSize = 16;
   ~PassFits();
   PassFits(const PassFits&) = delete;
   PassFits& operator=(const PassFits&) = delete;
@@ -63,7 +66,12 @@ class PassFits {
     const std::uint32_t* neighbours = nullptr;  // K(p)'s cache: stable until p's claim
     std::atomic<int> stage{kPlanned};
     bool failed = false;
-    PointFit fit;
+    PointFit fit;  // its side lists empty: they travel in `sides`, below
+    // L0 then L1 (n0 entries of L0), in storage the job owns: memory the helper allocates and
+    // the main thread later frees goes back to the helper's malloc arena under its lock, which
+    // cost as much as the fits saved (docs/performance.md, tenth round). The visit copies them.
+    std::vector<std::uint32_t> sides;
+    std::uint32_t n0 = 0;
   };
 
   void run();
