@@ -285,7 +285,8 @@ TEST(GrowingNeighbors, AnOutlierBesideADenseCurveGrowsToTheOraclesList) {
   std::vector<Point> pts;
   for (int i = 0; i < 30000; ++i) pts.push_back({i / 30000.0, 0.0});
   std::mt19937_64 rng(7);
-  for (int i = 0; i < 30; ++i) pts.push_back({0.3 + 0.4 * test::uniform01(rng), 0.1 + 0.2 * test::uniform01(rng)});
+  for (int i = 0; i < 30; ++i)
+    pts.push_back({0.3 + 0.4 * test::uniform01(rng), 0.1 + 0.2 * test::uniform01(rng)});
   const NeighborIndex index(pts);
   for (std::uint32_t self : {30000u, 30011u, 30029u}) {
     const auto others = oracle(pts, pts[self], self);

@@ -1,12 +1,12 @@
 // The only file that includes nanoflann (Debian's 1.4.3 API).
 #include "core/neighbors.h"
 
-#include "core/geometry.h"
-
 #include <algorithm>
 #include <cmath>
 #include <nanoflann.hpp>
 #include <utility>
+
+#include "core/geometry.h"
 
 namespace fitconnect::detail {
 
@@ -215,7 +215,8 @@ void GrowingNeighbors::ensure_cached(const NeighborIndex& index, std::uint32_t s
     if (const std::size_t have = cache_.size(); have >= 16) {
       const Point a = index.points()[self];
       const double last = std::sqrt(squared_distance(a, index.points()[cache_.back()]));
-      const double quarter = std::sqrt(squared_distance(a, index.points()[cache_[have - have / 4]]));
+      const Point inner = index.points()[cache_[have - have / 4]];  // the outer quarter's start
+      const double quarter = std::sqrt(squared_distance(a, inner));
       step = 1.1 * (last - quarter) * static_cast<double>(fetch - have) /
              static_cast<double>(have / 4);
       if (last > 0.0 && std::isfinite(step)) hint = (last + step) * (last + step);

@@ -34,8 +34,8 @@ class PassFits {
   /// Fits smaller than `min_size` points are left to the visit. Measured (docs/performance.md,
   /// third, eighth and tenth rounds): from 256 points the open ends and outliers gain (spiral
   /// with outliers 10^5: 0.56× the time of 1,024, 512 0.75×); on inputs of one tile (the
-  /// paper's files) fits from 16 points gain too (BUNNY about 0.8×), while on the noise-free
-  /// circle of 10^6 planning its many small fits cost 0.7 s more than they saved.
+  /// paper's files) fits from 16 points gain too (BUNNY 0.89×, fig10c 0.86×), while on the
+  /// noise-free circle of 10^6 planning its many small fits cost 0.7 s more than they saved.
   explicit PassFits(const ConnectState& st, std::size_t min_size = kLargeFitMinSize,
                     Mode mode = Mode::helper_thread);
   static constexpr std::size_t kLargeFitMinSize = 256;
