@@ -211,7 +211,8 @@ TEST(SyntheticTopology, TJunctionFinishesWithAValidManifold) {
 /// the same curves (indices and positions), passes and operations; `extra(name, r, r_ref)` adds
 /// checks of its own. Returns the number of files (0: the data folder is absent).
 template <class Extra>
-std::size_t expect_same_curves_on_every_shared_file(const Options& ref, Extra extra) {
+std::size_t expect_same_curves_on_every_shared_file(const Options& ref, Extra extra,
+                                                    const Options& base = Options{}) {
   std::size_t files = 0;
   for (const char* dir : {"paper", "synthetic"}) {
     if (!fs::exists(kData / dir)) continue;
@@ -219,7 +220,7 @@ std::size_t expect_same_curves_on_every_shared_file(const Options& ref, Extra ex
       if (entry.path().extension() != ".txt") continue;
       ++files;
       const auto pts = load(entry.path(), std::string(dir) == "paper");
-      const Result r = reconstruct(pts), r_ref = reconstruct(pts, ref);
+      const Result r = reconstruct(pts, base), r_ref = reconstruct(pts, ref);
       const std::string name = entry.path().filename().string();
       EXPECT_EQ(r.stats.passes, r_ref.stats.passes) << name;
       EXPECT_EQ(r.stats.operations, r_ref.stats.operations) << name;
@@ -259,6 +260,32 @@ TEST(SharedData, OutlierRemovalNeverChangesTheCurves) {
   ref.remove_fit_outliers = false;
   const std::size_t files = expect_same_curves_on_every_shared_file(
       ref, [](const std::string&, const Result&, const Result&) {});
+  EXPECT_GE(files, 25u);
+}
+
+// Every shared file is one tile, where the second core makes the fits of 16 points and more
+// ahead of the visits (PassFits): results are bit for bit those of one thread, fits and noise
+// of every sample included.
+TEST(SharedData, TwoThreadsGiveExactlyTheResultOfOne) {
+  if (!fs::exists(kData / "paper")) GTEST_SKIP() << "shared data not found at " << kData.string();
+  Options one, two;
+  one.threads = 1;
+  two.threads = 2;
+  const std::size_t files = expect_same_curves_on_every_shared_file(
+      one,
+      [](const std::string& name, const Result& r, const Result& r_one) {
+        EXPECT_EQ(r.stats.threads, 2u) << name;
+        ASSERT_EQ(r.samples.size(), r_one.samples.size()) << name;
+        for (std::size_t i = 0; i < r.samples.size(); ++i) {
+          const Sample &a = r.samples[i], &b = r_one.samples[i];
+          ASSERT_EQ(a.kind, b.kind) << name << " sample " << i;
+          ASSERT_EQ(a.position, b.position) << name << " sample " << i;
+          ASSERT_EQ(a.fit_center, b.fit_center) << name << " sample " << i;
+          ASSERT_EQ(a.fit_radius, b.fit_radius) << name << " sample " << i;
+          ASSERT_EQ(a.noise, b.noise) << name << " sample " << i;
+        }
+      },
+      two);
   EXPECT_GE(files, 25u);
 }
 
