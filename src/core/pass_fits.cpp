@@ -25,6 +25,8 @@ void relax() {
 PassFits::PassFits(const ConnectState& st, std::size_t min_size, Mode mode)
     : points_(st.points), min_size_(min_size), mode_(mode), job_of_(st.size(), kNone) {}
 
+PassFits::PassFits(const ConnectState& st) : PassFits(st, min_size_for(st.size())) {}
+
 PassFits::~PassFits() {
   finish();
   if (helper_.joinable()) {

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "core/fit_state.h"
+#include "core/spatial_order.h"
 
 namespace fitconnect::detail {
 
@@ -31,15 +32,18 @@ class PassFits {
   /// How planned fits get made: by the helper thread, or all at once by start_pass() itself (a
   /// deterministic mode for tests of the hand-over; no thread, no speed-up).
   enum class Mode { helper_thread, synchronous };
-  /// Fits smaller than `min_size` points are left to the visit. Measured (docs/performance.md,
-  /// third, eighth and tenth rounds): from 256 points the open ends and outliers gain (spiral
-  /// with outliers 10^5: 0.56× the time of 1,024, 512 0.75×); on inputs of one tile (the
-  /// paper's files) fits from 16 points gain too (BUNNY 0.89×, fig10c 0.86×), while on the
-  /// noise-free circle of 10^6 planning its many small fits cost 0.7 s more than they saved.
-  explicit PassFits(const ConnectState& st, std::size_t min_size = kLargeFitMinSize,
-                    Mode mode = Mode::helper_thread);
-  static constexpr std::size_t kLargeFitMinSize = 256;
-  static constexpr std::size_t kOneTileMinSize = 16;
+  /// Fits smaller than `min_size` points are left to the visit.
+  PassFits(const ConnectState& st, std::size_t min_size, Mode mode = Mode::helper_thread);
+  /// With the measured threshold for st's size, min_size_for() (docs/performance.md, third,
+  /// eighth and tenth rounds).
+  explicit PassFits(const ConnectState& st);
+  /// From 256 points the open ends and outliers gain (spiral with outliers 10^5: 0.56× the time
+  /// of 1,024, 512 0.75×); on inputs of one tile (the paper's files) fits from 16 points gain too
+  /// (BUNNY 0.89×, fig10c 0.86×), while on the noise-free circle of 10^6 planning its many small
+  /// fits cost 0.7 s more than they saved.
+  static std::size_t min_size_for(std::size_t samples) {
+    return samples <= kTileSize ? 16 : 256;
+  }
   ~PassFits();
   PassFits(const PassFits&) = delete;
   PassFits& operator=(const PassFits&) = delete;

@@ -99,9 +99,7 @@ Connection run_fitconnect(const NeighborIndex& index, const SpatialOrder& order,
   {
     // With a second core, each pass's fits are made ahead of its visits (same results).
     std::optional<PassFits> ahead;
-    if (threads > 1)
-      st.ahead = &ahead.emplace(st, st.size() <= kTileSize ? PassFits::kOneTileMinSize
-                                                           : PassFits::kLargeFitMinSize);
+    if (threads > 1) st.ahead = &ahead.emplace(st);
     run_visit_loop(st, options.progress, options.max_operations);
     if (ahead) ahead->finish();
     st.ahead = nullptr;
