@@ -10,10 +10,15 @@
 namespace fitconnect::detail {
 
 /// The thread count for Options::threads (0 = all cores).
+/// The core count is read once per process: std::thread::hardware_concurrency() reads /sys on
+/// every call (6.7 µs here, a fifth of a 20-sample reconstruction; docs/performance.md, 11th round).
 inline unsigned resolve_threads(unsigned requested) {
   if (requested > 0) return requested;
-  const unsigned hw = std::thread::hardware_concurrency();
-  return hw > 0 ? hw : 1;
+  static const unsigned cores = [] {
+    const unsigned hw = std::thread::hardware_concurrency();
+    return hw > 0 ? hw : 1;
+  }();
+  return cores;
 }
 
 /// Calls body(begin, end) on disjoint chunks covering [0, n), on up to `threads` threads.
