@@ -50,6 +50,53 @@ TEST(FitState, SideListsRunOutwardFromPAlongTheArc) {
   EXPECT_EQ(f.size(), 6u);
 }
 
+// SideLists keeps lists of up to kInline entries in the object and longer ones on the heap:
+// every copy, move and assignment between the two kinds (both directions, and onto itself) must
+// give the same lists, and a moved-from object must be empty (ASan checks the heap blocks).
+TEST(FitState, SideListsKeepTheirListsThroughEveryCopyAndMove) {
+  auto make = [](std::uint32_t n0, std::uint32_t n1, std::uint32_t base) {
+    std::vector<std::uint32_t> l0, l1;
+    for (std::uint32_t i = 0; i < n0; ++i) l0.push_back(base + i);
+    for (std::uint32_t i = 0; i < n1; ++i) l1.push_back(base + 100 + i);
+    return std::pair{SideLists(l0, l1), std::pair{l0, l1}};
+  };
+  auto lists = [](const SideLists& s) {
+    return std::pair{std::vector<std::uint32_t>(s[0].begin(), s[0].end()),
+                     std::vector<std::uint32_t>(s[1].begin(), s[1].end())};
+  };
+  const std::uint32_t k = SideLists::kInline;
+  // Sizes on both sides of the inline limit, and empty lists.
+  const std::vector<std::pair<std::uint32_t, std::uint32_t>> sizes{
+      {0, 0}, {1, 0}, {0, 2}, {k / 2, k - k / 2}, {k, 1}, {0, k + 1}, {40, 37}};
+  for (auto [a0, a1] : sizes) {
+    for (auto [b0, b1] : sizes) {
+      auto [a, want_a] = make(a0, a1, 1000);
+      auto [b, want_b] = make(b0, b1, 5000);
+      ASSERT_EQ(lists(a), want_a);
+      ASSERT_EQ(static_cast<std::size_t>(a.all().size()), a0 + a1);
+      SideLists copy(a);
+      EXPECT_EQ(lists(copy), want_a);
+      copy = b;  // copy-assign over the other kind
+      EXPECT_EQ(lists(copy), want_b);
+      EXPECT_EQ(lists(b), want_b);
+      SideLists moved(std::move(copy));
+      EXPECT_EQ(lists(moved), want_b);
+      EXPECT_TRUE(copy.all().empty());  // NOLINT(bugprone-use-after-move): documented state
+      moved = std::move(a);  // move-assign over the other kind
+      EXPECT_EQ(lists(moved), want_a);
+      EXPECT_TRUE(a.all().empty());  // NOLINT(bugprone-use-after-move)
+      SideLists& same = moved;
+      moved = same;  // self-assignment keeps the lists
+      EXPECT_EQ(lists(moved), want_a);
+      if (a0 + a1 > 0) {
+        moved[a0 > 0 ? 0 : 1][0] = 7;  // writes go to this object's storage only
+        EXPECT_EQ(moved.all()[0], 7u);
+        EXPECT_EQ(lists(b), want_b);
+      }
+    }
+  }
+}
+
 /// K(p) by brute force: every other sample by (squared distance, index).
 std::vector<std::uint32_t> by_distance(const std::vector<Point>& pts, std::uint32_t p) {
   std::vector<std::uint32_t> v = all_but(p, pts.size());

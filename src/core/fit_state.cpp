@@ -13,10 +13,10 @@ namespace fitconnect::detail {
 
 SideLists::SideLists(std::span<const std::uint32_t> l0, std::span<const std::uint32_t> l1)
     : n0_(static_cast<std::uint32_t>(l0.size())), n1_(static_cast<std::uint32_t>(l1.size())) {
-  if (l0.empty() && l1.empty()) return;
-  data_ = std::make_unique_for_overwrite<std::uint32_t[]>(l0.size() + l1.size());
-  std::copy(l0.begin(), l0.end(), data_.get());
-  std::copy(l1.begin(), l1.end(), data_.get() + l0.size());
+  if (on_heap()) heap_ = new std::uint32_t[count()];
+  std::uint32_t* const out = data();
+  std::copy(l0.begin(), l0.end(), out);
+  std::copy(l1.begin(), l1.end(), out + l0.size());
 }
 
 SideLists::SideLists(const SideLists& other) : SideLists(other[0], other[1]) {}

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <span>
 #include <vector>
@@ -13,31 +14,62 @@
 namespace fitconnect::detail {
 
 /// L0 and L1 in one buffer, L0 first: one allocation per fit instead of two (a fit is stored for
-/// every sample, and one is made per visit). side[s] is a view of list s; all() both, L0 first.
+/// every sample, and one is made per visit), and none for fits of up to kInline neighbours, whose
+/// lists sit in the object itself (most fits on curves with little noise: a malloc and a free per
+/// visit were 7 % of the visit loop's instructions on the noise-free circle, docs/performance.md,
+/// 11th round). side[s] is a view of list s; all() both, L0 first. A view lives as long as the
+/// object keeps its contents: moving the lists elsewhere, like assigning to them, ends it.
 class SideLists {
  public:
+  static constexpr std::uint32_t kInline = 6;
+
   SideLists() = default;
   SideLists(std::span<const std::uint32_t> l0, std::span<const std::uint32_t> l1);
   SideLists(const SideLists& other);
   SideLists& operator=(const SideLists& other);
-  SideLists(SideLists&&) noexcept = default;
-  SideLists& operator=(SideLists&&) noexcept = default;
+  SideLists(SideLists&& other) noexcept { take(other); }
+  SideLists& operator=(SideLists&& other) noexcept {
+    if (this != &other) {
+      release();
+      take(other);
+    }
+    return *this;
+  }
+  ~SideLists() { release(); }
 
   [[nodiscard]] std::span<std::uint32_t> operator[](std::size_t s) {
-    return s == 0 ? std::span<std::uint32_t>(data_.get(), n0_)
-                  : std::span<std::uint32_t>(data_.get() + n0_, n1_);
+    return s == 0 ? std::span<std::uint32_t>(data(), n0_)
+                  : std::span<std::uint32_t>(data() + n0_, n1_);
   }
   [[nodiscard]] std::span<const std::uint32_t> operator[](std::size_t s) const {
-    return s == 0 ? std::span<const std::uint32_t>(data_.get(), n0_)
-                  : std::span<const std::uint32_t>(data_.get() + n0_, n1_);
+    return s == 0 ? std::span<const std::uint32_t>(data(), n0_)
+                  : std::span<const std::uint32_t>(data() + n0_, n1_);
   }
-  [[nodiscard]] std::span<std::uint32_t> all() { return {data_.get(), std::size_t{n0_} + n1_}; }
-  [[nodiscard]] std::span<const std::uint32_t> all() const {
-    return {data_.get(), std::size_t{n0_} + n1_};
-  }
+  [[nodiscard]] std::span<std::uint32_t> all() { return {data(), count()}; }
+  [[nodiscard]] std::span<const std::uint32_t> all() const { return {data(), count()}; }
 
  private:
-  std::unique_ptr<std::uint32_t[]> data_;
+  [[nodiscard]] std::size_t count() const { return std::size_t{n0_} + n1_; }
+  [[nodiscard]] bool on_heap() const { return count() > kInline; }
+  [[nodiscard]] std::uint32_t* data() { return on_heap() ? heap_ : inline_; }
+  [[nodiscard]] const std::uint32_t* data() const { return on_heap() ? heap_ : inline_; }
+  void release() {
+    if (on_heap()) delete[] heap_;
+    n0_ = n1_ = 0;
+  }
+  /// Takes other's lists and leaves it empty (this one must hold no heap block).
+  void take(SideLists& other) noexcept {
+    n0_ = other.n0_;
+    n1_ = other.n1_;
+    if (other.on_heap()) heap_ = other.heap_;
+    else std::memcpy(inline_, other.inline_, sizeof inline_);
+    other.n0_ = other.n1_ = 0;  // other no longer owns a heap block
+  }
+
+  union {
+    std::uint32_t* heap_;  // count() > kInline
+    std::uint32_t inline_[kInline] = {};
+  };
   std::uint32_t n0_ = 0, n1_ = 0;
 };
 
