@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/connect.h"  // kPrefetched
 #include "shapes.h"
 
 namespace fitconnect::detail {
@@ -71,6 +72,15 @@ void check_queries(const std::vector<Point>& pts, const NeighborIndex& index,
       ASSERT_EQ(index.nearest(pts[s], k), prefix(full, k)) << what << " sample " << s << " k " << k;
       ASSERT_EQ(index.nearest_others(s, k), prefix(others, k))
           << what << " sample " << s << " k " << k;
+      if (k < NeighborIndex::kSmallQuery) {
+        // The allocation-free form, into a buffer with room to spare (a sentinel must survive).
+        std::vector<std::uint32_t> buffer(k + 1, 0xdeadbeef);
+        const std::size_t written =
+            index.nearest_others(s, k, std::span<std::uint32_t>(buffer).first(k));
+        EXPECT_EQ(buffer.back(), 0xdeadbeefu) << what << " sample " << s << " k " << k;
+        buffer.resize(written);
+        ASSERT_EQ(buffer, prefix(others, k)) << what << " (buffer) sample " << s << " k " << k;
+      }
     }
   }
 }
@@ -121,6 +131,26 @@ void check_growing(const std::vector<Point>& pts, std::size_t stride, const std:
       h.grow_to(index, s, before / 2);
       ASSERT_EQ(h.size(), before) << what << ": K(p) never shrinks";
     }
+
+    // Grown one at a time from a borrowed prefetch (as prefetch_neighbours() makes them), past
+    // the borrowed entries into its own cache; the borrowed buffer is left as it was.
+    std::vector<std::uint32_t> prefetch(kPrefetched);
+    const std::size_t got = index.nearest_others(s, kPrefetched, std::span<std::uint32_t>(prefetch));
+    prefetch.resize(got);
+    const std::vector<std::uint32_t> kept = prefetch;
+    GrowingNeighbors b;
+    b.borrow(prefetch);
+    if (got > 0)
+      EXPECT_THROW(b.borrow(prefetch), std::logic_error) << what << ": only an empty list borrows";
+    EXPECT_EQ(b.cached().size(), got);
+    for (std::size_t k = 1; k + 1 <= n; ++k) {
+      ASSERT_TRUE(b.grow(index, s)) << what << " sample " << s << " k " << k;
+      const auto list = b.list();
+      ASSERT_EQ(std::vector<std::uint32_t>(list.begin(), list.end()), prefix(others, k))
+          << what << " (borrowed) sample " << s << " k " << k;
+    }
+    EXPECT_FALSE(b.grow(index, s)) << what;
+    EXPECT_EQ(prefetch, kept) << what;
   }
 }
 

@@ -8,6 +8,7 @@
 #include "core/features.h"
 #include "core/pass_fits.h"
 #include "core/geometry.h"
+#include "core/huge_pages.h"
 #include "core/parallel.h"
 #include "fitconnect/errors.h"
 
@@ -523,9 +524,15 @@ void visit(ConnectState& st, std::uint32_t p) {
 }
 
 void prefetch_neighbours(ConnectState& st, unsigned threads) {
+  // One buffer for all (huge pages): a heap block per sample cost a malloc and, at 10^6 samples,
+  // 12,000 page faults of a growing heap (docs/performance.md, 11th round).
+  st.prefetched = large_vector<std::uint32_t>(kPrefetched * st.size());
   parallel_for(st.size(), threads, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t p = begin; p < end; ++p)
-      st.knn[p].ensure_cached(st.index, static_cast<std::uint32_t>(p), 8);
+    for (std::size_t p = begin; p < end; ++p) {
+      const std::span<std::uint32_t> slot(st.prefetched.data() + kPrefetched * p, kPrefetched);
+      const auto self = static_cast<std::uint32_t>(p);
+      st.knn[p].borrow(slot.first(st.index.nearest_others(self, kPrefetched, slot)));
+    }
   });
 }
 

@@ -160,6 +160,8 @@ struct ConnectState {
   const NeighborIndex& index;
   std::span<const Point> points;
   std::vector<GrowingNeighbors> knn;                 ///< K(p)
+  /// Every sample's first kPrefetched neighbours, which the K(p) borrow (prefetch_neighbours()).
+  std::vector<std::uint32_t> prefetched;
   std::vector<PointFit> fit;                         ///< Γ(p), L0(p), L1(p)
   std::vector<State> state;
   Links links;                                       ///< T0(p), T1(p)
@@ -244,8 +246,11 @@ bool is_consistent(const ConnectState& st, std::uint32_t n);
 /// One visit of p: steps A-J of ALGORITHM.md §5.4.
 void visit(ConnectState& st, std::uint32_t p);
 
-/// Fetches every sample's first neighbours in parallel (the first pass needs them all; each list
-/// is touched by one thread only, so the result does not depend on `threads`).
+/// How many neighbours prefetch_neighbours() fetches per sample.
+inline constexpr std::size_t kPrefetched = 8;
+/// Fetches every sample's first kPrefetched neighbours in parallel, into st.prefetched, which the
+/// K(p) borrow (the first pass needs them all; each list is touched by one thread only, so the
+/// result does not depend on `threads`).
 void prefetch_neighbours(ConnectState& st, unsigned threads);
 
 /// Runs the visit loop until U is empty (or the pass cap / a stall stops it). `progress` (may be

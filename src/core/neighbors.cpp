@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <nanoflann.hpp>
+#include <stdexcept>
 #include <utility>
 
 #include "core/geometry.h"
@@ -68,12 +69,17 @@ NeighborIndex& NeighborIndex::operator=(NeighborIndex&&) noexcept = default;
 
 std::vector<std::uint32_t> NeighborIndex::nearest(Point query, std::size_t k, double radius_hint,
                                                   double radius_step) const {
+  k = std::min(k, points_.size());
+  if (k == 0) return {};
+  if (k > kSmallQuery) return nearest_by_radius(query, k, radius_hint, radius_step);
+  std::vector<std::uint32_t> out(k);
+  out.resize(nearest_small(query, k, out.data()));
+  return out;
+}
+
+std::size_t NeighborIndex::nearest_small(Point query, std::size_t k, std::uint32_t* out) const {
   const std::size_t n = points_.size();
-  k = std::min(k, n);
-  std::vector<std::uint32_t> out;
-  if (k == 0) return out;
   const double q[2] = {query.x, query.y};
-  if (k > 64) return nearest_by_radius(query, k, radius_hint, radius_step);
   // Ask for one more than needed: if the extra one is strictly farther than the k-th, the k
   // nearest are unambiguous; otherwise collect the whole tie shell by a radius search.
   const std::size_t m = std::min(k + 1, n);
@@ -104,9 +110,9 @@ std::vector<std::uint32_t> NeighborIndex::nearest(Point query, std::size_t k, do
     }
     std::sort(cand.begin(), cand.end());
   }
-  out.reserve(k);
-  for (std::size_t i = 0; i < k && i < cand.size(); ++i) out.push_back(sample(cand[i].second));
-  return out;
+  const std::size_t count = std::min(k, cand.size());
+  for (std::size_t i = 0; i < count; ++i) out[i] = sample(cand[i].second);
+  return count;
 }
 
 std::vector<std::uint32_t> NeighborIndex::nearest_by_radius(Point query, std::size_t k,
@@ -193,17 +199,39 @@ std::vector<std::uint32_t> NeighborIndex::nearest_others(std::uint32_t self, std
   return out;
 }
 
+std::size_t NeighborIndex::nearest_others(std::uint32_t self, std::size_t k,
+                                          std::span<std::uint32_t> out) const {
+  const std::size_t n = points_.size();
+  k = std::min({k, n > 0 ? n - 1 : 0, out.size()});
+  if (k == 0) return 0;
+  if (k >= kSmallQuery) throw std::invalid_argument("nearest_others: k too large for a buffer");
+  std::uint32_t found[kSmallQuery];
+  const std::size_t m = nearest_small(points_[self], k + 1, found);
+  // As above: drop self, or the last if k+1 duplicates of lower index precede it.
+  std::size_t written = 0;
+  bool dropped = false;
+  for (std::size_t i = 0; i < m && written < k; ++i) {
+    if (!dropped && found[i] == self) {
+      dropped = true;
+      continue;
+    }
+    out[written++] = found[i];
+  }
+  return written;
+}
+
 void GrowingNeighbors::grow_to(const NeighborIndex& index, std::uint32_t self, std::size_t k) {
   k = std::min(k, index.size() > 0 ? index.size() - 1 : 0);
   ensure_cached(index, self, k);
-  size_ = std::max(size_, k);
+  size_ = std::max(size_, static_cast<std::uint32_t>(k));
 }
 
 void GrowingNeighbors::ensure_cached(const NeighborIndex& index, std::uint32_t self,
                                      std::size_t k) {
   k = std::min(k, index.size() > 0 ? index.size() - 1 : 0);
-  if (k > cache_.size()) {
-    const std::size_t fetch = std::min(std::max<std::size_t>({k, 2 * cache_.size(), 8}),
+  const std::span<const std::uint32_t> cache = cached();
+  if (k > cache.size()) {
+    const std::size_t fetch = std::min(std::max<std::size_t>({k, 2 * cache.size(), 8}),
                                        index.size() - 1);
     // Where the next radius search should reach (a guess; too small costs another search, never
     // a wrong list): the count of the outer quarter of the cache, over the distance it spans,
@@ -212,18 +240,24 @@ void GrowingNeighbors::ensure_cached(const NeighborIndex& index, std::uint32_t s
     // (an outlier's neighbourhood), where all of them lie at nearly the same distance, it widens
     // by little, where scaling the distance would take in a long arc of the curve.
     double hint = 0.0, step = 0.0;
-    if (const std::size_t have = cache_.size(); have >= 16) {
+    if (const std::size_t have = cache.size(); have >= 16) {
       const Point a = index.points()[self];
-      const double last = std::sqrt(squared_distance(a, index.points()[cache_.back()]));
-      const Point inner = index.points()[cache_[have - have / 4]];  // the outer quarter's start
+      const double last = std::sqrt(squared_distance(a, index.points()[cache.back()]));
+      const Point inner = index.points()[cache[have - have / 4]];  // the outer quarter's start
       const double quarter = std::sqrt(squared_distance(a, inner));
       step = 1.1 * (last - quarter) * static_cast<double>(fetch - have) /
              static_cast<double>(have / 4);
       if (last > 0.0 && std::isfinite(step)) hint = (last + step) * (last + step);
       else step = 0.0;
     }
-    cache_ = index.nearest_others(self, fetch, hint, step);
+    own_ = index.nearest_others(self, fetch, hint, step);
   }
+}
+
+void GrowingNeighbors::borrow(std::span<const std::uint32_t> nearest) {
+  if (!own_.empty() || borrowed_count_ > 0) throw std::logic_error("GrowingNeighbors::borrow: not empty");
+  borrowed_ = nearest.data();
+  borrowed_count_ = static_cast<std::uint32_t>(nearest.size());
 }
 
 bool GrowingNeighbors::grow(const NeighborIndex& index, std::uint32_t self) {

@@ -38,7 +38,14 @@ class NeighborIndex {
                                                           double radius_hint = 0.0,
                                                           double radius_step = 0.0) const;
 
+  /// nearest_others() for k < kSmallQuery, written to `out` (at least min(k, N - 1) long) without
+  /// allocating; returns how many were written.
+  static constexpr std::size_t kSmallQuery = 64;
+  std::size_t nearest_others(std::uint32_t self, std::size_t k, std::span<std::uint32_t> out) const;
+
  private:
+  /// nearest() for k <= kSmallQuery, written to out[0, k); returns the count.
+  std::size_t nearest_small(Point query, std::size_t k, std::uint32_t* out) const;
   std::vector<std::uint32_t> nearest_by_radius(Point query, std::size_t k, double radius_hint,
                                                double radius_step) const;
   // The tie-breaking key of sample i, and back.
@@ -57,11 +64,14 @@ class NeighborIndex {
 class GrowingNeighbors {
  public:
   /// The current list K(p) (its first size() entries).
-  [[nodiscard]] std::span<const std::uint32_t> list() const { return {cache_.data(), size_}; }
+  [[nodiscard]] std::span<const std::uint32_t> list() const { return cached().first(size_); }
   [[nodiscard]] std::size_t size() const { return size_; }
-  [[nodiscard]] std::uint32_t operator[](std::size_t j) const { return cache_[j]; }
+  [[nodiscard]] std::uint32_t operator[](std::size_t j) const { return cached()[j]; }
   /// The cached neighbours (K(p) and the prefetched ones beyond it).
-  [[nodiscard]] std::span<const std::uint32_t> cached() const { return cache_; }
+  [[nodiscard]] std::span<const std::uint32_t> cached() const {
+    return own_.empty() ? std::span<const std::uint32_t>(borrowed_, borrowed_count_)
+                        : std::span<const std::uint32_t>(own_);
+  }
   /// True when K(p) holds every other sample.
   [[nodiscard]] bool exhausted(const NeighborIndex& index) const { return size_ + 1 >= index.size(); }
   /// Extends K(p) to min(k, N - 1) entries.
@@ -71,10 +81,16 @@ class GrowingNeighbors {
   void ensure_cached(const NeighborIndex& index, std::uint32_t self, std::size_t k);
   /// Appends the next nearest sample; false when already exhausted.
   bool grow(const NeighborIndex& index, std::uint32_t self);
+  /// Takes `nearest` (the first neighbours of the sample, in order, from storage that outlives
+  /// this list) as the cache, in place of an empty one: prefetch_neighbours() fills one buffer
+  /// for all samples instead of a heap block per sample (docs/performance.md, 11th round).
+  void borrow(std::span<const std::uint32_t> nearest);
 
  private:
-  std::vector<std::uint32_t> cache_;  // prefetched neighbours, sorted; first size_ are K(p)
-  std::size_t size_ = 0;
+  std::vector<std::uint32_t> own_;  // the cache once fetched here; sorted; first size_ are K(p)
+  const std::uint32_t* borrowed_ = nullptr;  // the cache until then (borrow())
+  std::uint32_t borrowed_count_ = 0;
+  std::uint32_t size_ = 0;
 };
 
 }  // namespace fitconnect::detail

@@ -116,6 +116,7 @@ Connection run_fitconnect(const NeighborIndex& index, const SpatialOrder& order,
   // first, and permute the fits in place, so that the peak memory holds one set of fits (at
   // 10^6 samples each megabyte first touched costs milliseconds, docs/performance.md).
   std::vector<GrowingNeighbors>().swap(st.knn);
+  std::vector<std::uint32_t>().swap(st.prefetched);
   st.referrers = ReferrerLists(0);
   if (options.denoise) {
     // Blending reads every fit's neighbours' fits: in the spatial numbering those sit close in
