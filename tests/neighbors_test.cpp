@@ -135,7 +135,8 @@ void check_growing(const std::vector<Point>& pts, std::size_t stride, const std:
     // Grown one at a time from a borrowed prefetch (as prefetch_neighbours() makes them), past
     // the borrowed entries into its own cache; the borrowed buffer is left as it was.
     std::vector<std::uint32_t> prefetch(kPrefetched);
-    const std::size_t got = index.nearest_others(s, kPrefetched, std::span<std::uint32_t>(prefetch));
+    const std::size_t got =
+        index.nearest_others(s, kPrefetched, std::span<std::uint32_t>(prefetch));
     prefetch.resize(got);
     const std::vector<std::uint32_t> kept = prefetch;
     GrowingNeighbors b;

@@ -255,7 +255,8 @@ void GrowingNeighbors::ensure_cached(const NeighborIndex& index, std::uint32_t s
 }
 
 void GrowingNeighbors::borrow(std::span<const std::uint32_t> nearest) {
-  if (!own_.empty() || borrowed_count_ > 0) throw std::logic_error("GrowingNeighbors::borrow: not empty");
+  if (!own_.empty() || borrowed_count_ > 0)
+    throw std::logic_error("GrowingNeighbors::borrow: not empty");
   borrowed_ = nearest.data();
   borrowed_count_ = static_cast<std::uint32_t>(nearest.size());
 }

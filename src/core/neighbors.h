@@ -38,8 +38,8 @@ class NeighborIndex {
                                                           double radius_hint = 0.0,
                                                           double radius_step = 0.0) const;
 
-  /// nearest_others() for k < kSmallQuery, written to `out` (at least min(k, N - 1) long) without
-  /// allocating; returns how many were written.
+  /// nearest_others() for k < kSmallQuery, written to `out` without allocating: the first
+  /// min(k, N - 1, out.size()) of that list; returns how many were written.
   static constexpr std::size_t kSmallQuery = 64;
   std::size_t nearest_others(std::uint32_t self, std::size_t k, std::span<std::uint32_t> out) const;
 

@@ -11,7 +11,8 @@ namespace fitconnect::detail {
 
 /// The thread count for Options::threads (0 = all cores).
 /// The core count is read once per process: std::thread::hardware_concurrency() reads /sys on
-/// every call (6.7 µs here, a fifth of a 20-sample reconstruction; docs/performance.md, 11th round).
+/// every call (6.7 µs here, a fifth of a 20-sample reconstruction; docs/performance.md, eleventh
+/// round).
 inline unsigned resolve_threads(unsigned requested) {
   if (requested > 0) return requested;
   static const unsigned cores = [] {
