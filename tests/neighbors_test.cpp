@@ -141,14 +141,15 @@ void check_growing(const std::vector<Point>& pts, std::size_t stride, const std:
     const std::vector<std::uint32_t> kept = prefetch;
     GrowingNeighbors b;
     b.borrow(prefetch);
-    if (got > 0)
+    if (got > 0) {
       EXPECT_THROW(b.borrow(prefetch), std::logic_error) << what << ": only an empty list borrows";
+    }
     EXPECT_EQ(b.cached().size(), got);
-    for (std::size_t k = 1; k + 1 <= n; ++k) {
-      ASSERT_TRUE(b.grow(index, s)) << what << " sample " << s << " k " << k;
+    for (std::size_t size = 1; size + 1 <= n; ++size) {
+      ASSERT_TRUE(b.grow(index, s)) << what << " sample " << s << " k " << size;
       const auto list = b.list();
-      ASSERT_EQ(std::vector<std::uint32_t>(list.begin(), list.end()), prefix(others, k))
-          << what << " (borrowed) sample " << s << " k " << k;
+      ASSERT_EQ(std::vector<std::uint32_t>(list.begin(), list.end()), prefix(others, size))
+          << what << " (borrowed) sample " << s << " k " << size;
     }
     EXPECT_FALSE(b.grow(index, s)) << what;
     EXPECT_EQ(prefetch, kept) << what;
