@@ -10,8 +10,10 @@
 
 namespace fitconnect::detail {
 
-/// Buffers smaller than this are left alone (they would hold at most one whole huge page).
-inline constexpr std::size_t kHugePageMinBytes = std::size_t{4} << 20;
+/// Buffers smaller than this are left alone (they hold no whole huge page). From 2 MB, not 4: an
+/// array of 10^6 indices (4,000,000 bytes) then gets one, 500 faults fewer (docs/performance.md,
+/// eleventh round).
+inline constexpr std::size_t kHugePageMinBytes = std::size_t{2} << 20;
 
 /// Asks the kernel to back the whole 2 MB pages inside [p, p + bytes) with huge pages. Advice
 /// only: it takes effect for pages not yet touched, does nothing below kHugePageMinBytes or off

@@ -4,6 +4,7 @@
 #include <exception>
 
 #include "core/connect.h"
+#include "core/huge_pages.h"
 
 namespace fitconnect::detail {
 namespace {
@@ -23,7 +24,7 @@ void relax() {
 }  // namespace
 
 PassFits::PassFits(const ConnectState& st, std::size_t min_size, Mode mode)
-    : points_(st.points), min_size_(min_size), mode_(mode), job_of_(st.size(), kNone) {}
+    : points_(st.points), min_size_(min_size), mode_(mode), samples_(st.size()) {}
 
 PassFits::PassFits(const ConnectState& st) : PassFits(st, min_size_for(st.size())) {}
 
@@ -72,6 +73,9 @@ void PassFits::start_pass(ConnectState& st) {
   // K grows by one per visit, so no point's next fit can exceed the largest yet by more than one:
   // while that is below the threshold there is nothing to plan (and U need not be listed).
   if (largest_ + 2 < min_size_) return;
+  // The map from samples to jobs is made with the first plan: most large inputs never plan one
+  // (no fit reaches 256 points on a curve with little noise), and at 10^6 samples it is 4 MB.
+  if (job_of_.empty()) job_of_ = large_vector<std::uint32_t>(samples_, kNone);
   st.pending->pending_in_order(order_);
   if (order_.size() > job_capacity_) {
     job_capacity_ = std::max(order_.size(), 2 * job_capacity_);

@@ -87,7 +87,8 @@ class PassFits {
   Mode mode_;
   std::unique_ptr<Job[]> jobs_;  // the plan of the current pass, in visit order
   std::size_t job_count_ = 0, job_capacity_ = 0;
-  std::vector<std::uint32_t> job_of_;  // sample -> its job in the current plan, or kNone
+  std::size_t samples_;                // st.size()
+  std::vector<std::uint32_t> job_of_;  // sample -> its job in the current plan, or kNone (lazy)
   std::vector<std::uint32_t> order_;   // scratch: U in visit order
   std::uint64_t used_ = 0;
   std::size_t largest_ = 0;  // the largest fit size a visit has asked for
