@@ -34,15 +34,17 @@ std::vector<Point> blend_positions(std::span<const Point> pts, const std::vector
   std::vector<Point> sum = large_vector<Point>(n, Point{0.0, 0.0});
   std::vector<double> weight = large_vector<double>(n, 0.0);
   std::vector<char> frozen = large_vector<char>(n, char{0});
-  // 1. Initialisation.
-  for (std::uint32_t k = 0; k < n; ++k) {
-    if (fixed_by_corner(state, links, k)) {
-      frozen[k] = 1;
-    } else if (state[k] == State::curve && fit[k].exists()) {
-      sum[k] = fit[k].circle.project(pts[k]);
-      weight[k] = 1.0;
+  // 1. Initialisation (each sample on its own: in parallel).
+  parallel_for(n, threads, [&](std::size_t begin, std::size_t end) {
+    for (auto k = static_cast<std::uint32_t>(begin); k < end; ++k) {
+      if (fixed_by_corner(state, links, k)) {
+        frozen[k] = 1;
+      } else if (state[k] == State::curve && fit[k].exists()) {
+        sum[k] = fit[k].circle.project(pts[k]);
+        weight[k] = 1.0;
+      }
     }
-  }
+  });
   // 2. Every CURVE owner contributes to each sample of its neighbourhood. The intersections are
   // computed in parallel per owner into an owner-major table; they are then added in ascending
   // owner order (sum_order), so the sums are bit-identical whatever the thread count (ALGORITHM.md §10).
@@ -129,8 +131,10 @@ std::vector<Point> blend_positions(std::span<const Point> pts, const std::vector
   }
   // 3. The mean of the contributions, or the raw sample.
   std::vector<Point> out = large_vector<Point>(n);
-  for (std::uint32_t k = 0; k < n; ++k)
-    out[k] = !frozen[k] && weight[k] > 0.0 ? (1.0 / weight[k]) * sum[k] : pts[k];
+  parallel_for(n, threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t k = begin; k < end; ++k)
+      out[k] = !frozen[k] && weight[k] > 0.0 ? (1.0 / weight[k]) * sum[k] : pts[k];
+  });
   return out;
 }
 

@@ -126,7 +126,9 @@ Connection run_fitconnect(const NeighborIndex& index, const SpatialOrder& order,
     const std::vector<Point> blended =
         blend_positions(st.points, st.state, st.links, st.fit, threads, order.unrank);
     out.blended = large_vector<Point>(n);
-    for (std::uint32_t i = 0; i < n; ++i) out.blended[order.rank[i]] = blended[i];
+    parallel_for(n, threads, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i) out.blended[order.rank[i]] = blended[i];
+    });
     stats.phases.denoise += lap(t);
   }
   // The residuals read every fit's neighbours too: also in the spatial numbering (no allocation
@@ -138,10 +140,12 @@ Connection run_fitconnect(const NeighborIndex& index, const SpatialOrder& order,
   });
   out.links = links_to_work(st.links, order);
   out.state = large_vector<State>(n);
-  for (std::uint32_t i = 0; i < n; ++i) {
-    out.state[order.rank[i]] = st.state[i];
-    for (std::uint32_t& x : st.fit[i].side.all()) x = order.rank[x];
-  }
+  parallel_for(n, threads, [&](std::size_t begin, std::size_t end) {  // each i on its own
+    for (std::size_t i = begin; i < end; ++i) {
+      out.state[order.rank[i]] = st.state[i];
+      for (std::uint32_t& x : st.fit[i].side.all()) x = order.rank[x];
+    }
+  });
   // fit[rank[i]] = old fit[i], by following the permutation's cycles.
   std::vector<bool> placed(n, false);
   for (std::uint32_t start = 0; start < n; ++start) {
