@@ -491,9 +491,19 @@ TEST(FitConnect, ResultDoesNotDependOnTheThreadCount) {
       EXPECT_EQ(a.curves[c].points, b.curves[c].points) << t << " threads";  // bitwise
     }
     for (std::size_t i = 0; i < pts.size(); ++i) {
-      ASSERT_EQ(a.samples[i].position, b.samples[i].position);
-      ASSERT_EQ(a.samples[i].noise, b.samples[i].noise);
+      const Sample &x = a.samples[i], &y = b.samples[i];
+      ASSERT_EQ(x.position, y.position) << "sample " << i << ", " << t << " threads";
+      ASSERT_EQ(x.noise, y.noise) << "sample " << i;
+      ASSERT_EQ(x.kind, y.kind) << "sample " << i;
+      ASSERT_EQ(x.curve, y.curve) << "sample " << i;
+      ASSERT_EQ(x.has_fit, y.has_fit) << "sample " << i;
+      ASSERT_EQ(x.fit_center, y.fit_center) << "sample " << i;
+      ASSERT_EQ(x.fit_radius, y.fit_radius) << "sample " << i;
+      ASSERT_EQ(x.normal, y.normal) << "sample " << i;
+      ASSERT_EQ(x.rms_residual, y.rms_residual) << "sample " << i;
     }
+    EXPECT_EQ(a.stats.operations, b.stats.operations);
+    EXPECT_EQ(a.stats.visits, b.stats.visits);
     EXPECT_EQ(b.stats.threads, t);
   }
 }
