@@ -241,6 +241,8 @@ Result reconstruct(std::span<const Point> input, const Options& options) {
     const auto curve_id = static_cast<std::uint32_t>(result.curves.size());
     double sum = 0.0, sum2 = 0.0;
     const std::size_t m = chain.vertices.size();
+    curve.indices.reserve(m);
+    curve.points.reserve(m);
     for (std::size_t j = 0; j < m; ++j) {
       const std::uint32_t u = chain.vertices[j];
       const std::uint32_t i = work.original[u];
