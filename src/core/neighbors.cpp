@@ -43,6 +43,22 @@ struct CappedRadiusSet {
     return !overflow;  // false stops the search
   }
 };
+/// The k+1 nearest samples to sample `self`'s position (`found`, m of them) without self: the first
+/// k others, written to `out` (which may be `found` itself). If self is not among them, k+1
+/// duplicates of lower index precede it, and the last is dropped. Returns the count written.
+std::size_t without_self(const std::uint32_t* found, std::size_t m, std::uint32_t self,
+                         std::size_t k, std::uint32_t* out) {
+  std::size_t written = 0;
+  bool dropped = false;
+  for (std::size_t i = 0; i < m && written < k; ++i) {
+    if (!dropped && found[i] == self) {
+      dropped = true;
+      continue;
+    }
+    out[written++] = found[i];  // written <= i: safe in place
+  }
+  return written;
+}
 using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>,
                                                  Cloud, 2, std::uint32_t>;
 }  // namespace
@@ -192,10 +208,7 @@ std::vector<std::uint32_t> NeighborIndex::nearest_others(std::uint32_t self, std
   k = std::min(k, n > 0 ? n - 1 : 0);
   if (k == 0) return {};
   std::vector<std::uint32_t> out = nearest(points_[self], k + 1, radius_hint, radius_step);
-  // If self is not among the k+1 nearest, k+1 duplicates of lower index precede it: drop the last.
-  auto it = std::find(out.begin(), out.end(), self);
-  if (it != out.end()) out.erase(it);
-  else out.pop_back();
+  out.resize(without_self(out.data(), out.size(), self, k, out.data()));
   return out;
 }
 
@@ -207,17 +220,7 @@ std::size_t NeighborIndex::nearest_others(std::uint32_t self, std::size_t k,
   if (k >= kSmallQuery) throw std::invalid_argument("nearest_others: k too large for a buffer");
   std::uint32_t found[kSmallQuery];
   const std::size_t m = nearest_small(points_[self], k + 1, found);
-  // As above: drop self, or the last if k+1 duplicates of lower index precede it.
-  std::size_t written = 0;
-  bool dropped = false;
-  for (std::size_t i = 0; i < m && written < k; ++i) {
-    if (!dropped && found[i] == self) {
-      dropped = true;
-      continue;
-    }
-    out[written++] = found[i];
-  }
-  return written;
+  return without_self(found, m, self, k, out.data());
 }
 
 void GrowingNeighbors::grow_to(const NeighborIndex& index, std::uint32_t self, std::size_t k) {
