@@ -30,7 +30,8 @@ struct LoopResult {
   std::vector<CircleFit> circles;
   ConnectCounters counters;
   std::uint64_t passes = 0;
-  std::uint64_t used = 0;  // fits the visits took from PassFits
+  std::uint64_t used = 0;     // fits the visits took from PassFits
+  std::uint64_t carried = 0;  // of those, made in the pass before as a guess
 };
 
 enum class Ahead { none, synchronous, helper_thread };
@@ -46,7 +47,8 @@ LoopResult run(const std::vector<Point>& pts, Ahead ahead, std::size_t min_size)
   run_visit_loop(st, {});
   if (fits) fits->finish();
   LoopResult r{
-      st.links, st.state, {}, {}, st.counters, st.pending->passes(), fits ? fits->used() : 0};
+      st.links, st.state,    {}, {}, st.counters, st.pending->passes(), fits ? fits->used() : 0,
+      fits ? fits->carried() : 0};
   for (const PointFit& f : st.fit) {
     r.sides.emplace_back(f.side.all().begin(), f.side.all().end());
     r.sides.back().push_back(static_cast<std::uint32_t>(f.side[0].size()));  // where L1 starts
@@ -102,6 +104,12 @@ TEST(PassFits, SynchronousHandOverLeavesTheLoopUnchanged) {
     // Nearly every visit of a pass is to a point pending at its start, with the size planned;
     // this fails if the planned sizes are wrong (e.g. for a point's first visit).
     EXPECT_GT(ahead.used, plain.counters.fits * 9 / 10) << "of " << plain.counters.fits << " fits";
+    // Every fit after a point's first pass was also guessed a pass earlier (synchronously: all
+    // guesses are made), and most guesses hold; this fails if the guessed sizes are off by one.
+    std::uint64_t first_visits = 0;
+    for (State s : plain.state) first_visits += s != State::unvisited;
+    EXPECT_GT(ahead.carried, (ahead.used - std::min(ahead.used, first_visits)) * 8 / 10)
+        << "of " << ahead.used << " fits taken";
   }
 }
 

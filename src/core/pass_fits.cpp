@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <exception>
+#include <utility>
 
 #include "core/connect.h"
 #include "core/huge_pages.h"
@@ -38,17 +39,66 @@ PassFits::~PassFits() {
   }
 }
 
-void PassFits::make(Job& job) const {
+void PassFits::make(const Job& job) {
+  Made& out = made_[job.made];
   try {
-    job.fit = make_fit(points_, job.p, {job.neighbours, job.size}, SideOrder::if_conforming);
-    const auto l0 = job.fit.side[0], l1 = job.fit.side[1];
-    job.n0 = static_cast<std::uint32_t>(l0.size());
-    job.sides.assign(l0.begin(), l0.end());
-    job.sides.insert(job.sides.end(), l1.begin(), l1.end());
-    job.fit.side = SideLists();  // freed here, on the thread that allocated it
+    out.failed = false;
+    out.fit = make_fit(points_, job.p, {job.neighbours, job.size}, SideOrder::if_conforming);
+    const auto l0 = out.fit.side[0], l1 = out.fit.side[1];
+    out.n0 = static_cast<std::uint32_t>(l0.size());
+    out.sides.assign(l0.begin(), l0.end());
+    out.sides.insert(out.sides.end(), l1.begin(), l1.end());
+    out.fit.side = SideLists();  // freed here, on the thread that allocated it
   } catch (...) {
-    job.failed = true;  // the visit fits it itself (and meets the error there, if any)
+    out.failed = true;  // the visit fits it itself (and meets the error there, if any)
   }
+}
+
+std::uint32_t PassFits::add(Plan& plan, std::uint32_t p, std::uint32_t size,
+                            const std::uint32_t* neighbours, std::uint32_t made) {
+  if (made == kNone) {
+    if (free_made_.empty()) {
+      made = static_cast<std::uint32_t>(made_.size());
+      made_.emplace_back();
+    } else {
+      made = free_made_.back();
+      free_made_.pop_back();
+    }
+  }
+  const auto j = static_cast<std::uint32_t>(plan.jobs.size());
+  if (j == plan.capacity) {
+    // Grows between passes only (the helper is parked): the stages move over.
+    const std::size_t grown = std::max<std::size_t>(64, 2 * plan.capacity);
+    auto larger = std::make_unique<std::atomic<int>[]>(grown);
+    for (std::size_t i = 0; i < j; ++i)
+      larger[i].store(plan.stage[i].load(std::memory_order_relaxed), std::memory_order_relaxed);
+    plan.stage = std::move(larger);
+    plan.capacity = grown;
+  }
+  plan.jobs.push_back({p, size, neighbours, made});
+  plan.stage[j].store(kPlanned, std::memory_order_relaxed);
+  plan.of[p] = j;
+  return j;
+}
+
+bool PassFits::withdraw(Plan& plan, std::uint32_t j) {
+  plan.of[plan.jobs[j].p] = kNone;
+  int expected = kPlanned;
+  if (plan.stage[j].compare_exchange_strong(expected, kWithdrawn)) return false;
+  while (expected == kFitting) {
+    relax();
+    expected = plan.stage[j].load(std::memory_order_acquire);
+  }
+  return expected == kReady;
+}
+
+void PassFits::clear(Plan& plan) {
+  for (std::size_t j = 0; j < plan.jobs.size(); ++j) {
+    const Job& job = plan.jobs[j];
+    plan.of[job.p] = kNone;
+    if (job.made != kNone) free_made_.push_back(job.made);  // else taken by a visit or a plan
+  }
+  plan.jobs.clear();
 }
 
 void PassFits::park() {
@@ -61,53 +111,77 @@ void PassFits::park() {
 
 void PassFits::finish() {
   park();
-  for (std::size_t j = 0; j < job_count_; ++j) {
-    job_of_[jobs_[j].p] = kNone;
-    jobs_[j].fit = PointFit{};
-  }
-  job_count_ = 0;
+  clear(now_);
+  clear(next_);
+  // Made fits are released with their records (they hold no side lists, only their copies).
 }
 
 void PassFits::start_pass(ConnectState& st) {
-  finish();
-  // K grows by one per visit, so no point's next fit can exceed the largest yet by more than one:
-  // while that is below the threshold there is nothing to plan (and U need not be listed).
-  if (largest_ + 2 < min_size_) return;
-  // The map from samples to jobs is made with the first plan: most large inputs never plan one
-  // (no fit reaches 256 points on a curve with little noise), and at 10^6 samples it is 4 MB.
-  if (job_of_.empty()) job_of_ = large_vector<std::uint32_t>(samples_, kNone);
-  st.pending->pending_in_order(order_);
-  if (order_.size() > job_capacity_) {
-    job_capacity_ = std::max(order_.size(), 2 * job_capacity_);
-    jobs_ = std::make_unique<Job[]>(job_capacity_);
+  park();
+  clear(now_);
+  std::swap(last_, next_);  // the previous pass's guesses: taken below where they hold
+  // K grows by one per visit, so no point's fit in the next pass can exceed the largest yet by
+  // more than two: while that is below the threshold there is nothing to plan.
+  if (largest_ + 3 < min_size_) {
+    clear(last_);
+    return;
   }
+  // The maps from samples to jobs are made with the first plan: most large inputs never plan one
+  // (no fit reaches 256 points on a curve with little noise), and at 10^6 samples each is 4 MB.
+  for (Plan* plan : {&now_, &next_, &last_})
+    if (plan->of.empty()) plan->of = large_vector<std::uint32_t>(samples_, kNone);
+  st.pending->pending_in_order(order_);
+  const std::size_t n = st.size();
   std::size_t work = 0;
   for (std::uint32_t q : order_) {
-    // The size of K(q) after its visit in this pass (§5.4 C), if that visit refits.
+    // The size of K(q) after its visit in this pass (§5.4 C), if that visit refits, and after
+    // its visit in the next pass, if it is visited once in this one and stays pending.
     std::size_t size = 0;
     if (st.state[q] == State::unvisited)
       size = 2;
     else if (!st.knn[q].exhausted(st.index))
       size = st.knn[q].size() + 1;
-    if (size + 1 < min_size_ || size == 0) continue;
-    // The job reads q's neighbour cache, so it must hold the whole neighbourhood now: the visit
-    // then grows K(q) inside it, and nothing else touches it until q's claim.
-    st.knn[q].ensure_cached(st.index, q, size);
-    Job& job = jobs_[job_count_];
-    job.p = q;
-    job.size = static_cast<std::uint32_t>(size);
-    job.neighbours = st.knn[q].cached().data();
-    job.failed = false;
-    job.stage.store(kPlanned, std::memory_order_relaxed);
-    job_of_[q] = static_cast<std::uint32_t>(job_count_++);
-    work += size + 1;
-  }
-  if (job_count_ == 0) return;
-  if (mode_ == Mode::synchronous) {
-    for (std::size_t j = 0; j < job_count_; ++j) {
-      make(jobs_[j]);
-      jobs_[j].stage.store(kReady, std::memory_order_relaxed);
+    if (size == 0) continue;
+    const bool now = size + 1 >= min_size_;
+    const bool next = size + 2 >= min_size_ && size + 1 < n;
+    if (!now && !next) continue;
+    // A job reads q's neighbour cache, so it must hold the whole neighbourhood now: the visits
+    // then grow K(q) inside it, and nothing else touches it while the job is planned.
+    st.knn[q].ensure_cached(st.index, q, next ? size + 1 : size);
+    const std::uint32_t* cache = st.knn[q].cached().data();
+    if (now) {
+      // Last pass's guess, if it was made for this size: its record moves into this plan.
+      std::uint32_t made = kNone;
+      if (const std::uint32_t g = last_.of[q]; g != kNone) {
+        Job& guess = last_.jobs[g];
+        if (guess.size == size && last_.stage[g].load(std::memory_order_relaxed) == kReady &&
+            !made_[guess.made].failed) {
+          made = guess.made;
+          guess.made = kNone;
+        }
+      }
+      const std::uint32_t j = add(now_, q, static_cast<std::uint32_t>(size), cache, made);
+      if (made != kNone) {
+        now_.stage[j].store(kReady, std::memory_order_relaxed);
+        ++carried_;
+      } else {
+        work += size + 1;
+      }
     }
+    if (next) {
+      add(next_, q, static_cast<std::uint32_t>(size + 1), cache);
+      work += size + 2;
+    }
+  }
+  clear(last_);
+  if (now_.count() == 0 && next_.count() == 0) return;
+  if (mode_ == Mode::synchronous) {
+    for (Plan* plan : {&now_, &next_})
+      for (std::size_t j = 0; j < plan->count(); ++j) {
+        if (plan->stage[j].load(std::memory_order_relaxed) != kPlanned) continue;
+        make(plan->jobs[j]);
+        plan->stage[j].store(kReady, std::memory_order_relaxed);
+      }
     return;
   }
   if (!helper_.joinable()) {
@@ -120,7 +194,7 @@ void PassFits::start_pass(ConnectState& st) {
       return;
     }
   }
-  // Publish: the helper walks jobs_[0, job_count_) from the start.
+  // Publish: the helper makes next_'s jobs, then what is left of now_'s (see run()).
   abandon_.store(false);
   plan_.store(kPublished);
   generation_.fetch_add(1);
@@ -129,22 +203,30 @@ void PassFits::start_pass(ConnectState& st) {
 
 std::optional<PointFit> PassFits::claim(std::uint32_t p, std::size_t size) {
   largest_ = std::max(largest_, size);
-  if (job_count_ == 0) return std::nullopt;  // no plan: no look at job_of_ (a cache miss per visit)
-  const std::uint32_t j = job_of_[p];
+  if (next_.count() > 0) {
+    // p's guess for the next pass: stale once this visit reaches its size (p visited twice in
+    // this pass), and past it the visit may move the cache the guess reads.
+    if (const std::uint32_t g = next_.of[p]; g != kNone && size >= next_.jobs[g].size) {
+      withdraw(next_, g);
+      free_made_.push_back(next_.jobs[g].made);
+      next_.jobs[g].made = kNone;
+    }
+  }
+  if (now_.count() == 0) return std::nullopt;  // no plan: no look at the map (a cache miss per visit)
+  const std::uint32_t j = now_.of[p];
   if (j == kNone) return std::nullopt;
-  job_of_[p] = kNone;
-  Job& job = jobs_[j];
-  int expected = kPlanned;
-  if (job.stage.compare_exchange_strong(expected, kWithdrawn)) return std::nullopt;
-  while (job.stage.load(std::memory_order_acquire) == kFitting) relax();
+  Job& job = now_.jobs[j];
+  const bool made = withdraw(now_, j);
   std::optional<PointFit> out;
-  if (job.size == size && !job.failed) {
-    out = std::move(job.fit);
-    const std::span<const std::uint32_t> sides(job.sides);
-    out->side = SideLists(sides.first(job.n0), sides.subspan(job.n0));
+  if (made && job.size == size && !made_[job.made].failed) {
+    Made& m = made_[job.made];
+    out = std::move(m.fit);
+    const std::span<const std::uint32_t> sides(m.sides);
+    out->side = SideLists(sides.first(m.n0), sides.subspan(m.n0));
     ++used_;
   }
-  job.fit = PointFit{};
+  free_made_.push_back(job.made);
+  job.made = kNone;
   return out;
 }
 
@@ -164,13 +246,18 @@ void PassFits::run() {
     seen = generation_.load();
     int published = kPublished;
     if (!plan_.compare_exchange_strong(published, kTaken)) continue;  // retracted already
-    for (std::size_t j = 0; j < job_count_ && !abandon_.load(std::memory_order_relaxed); ++j) {
-      Job& job = jobs_[j];
-      int expected = kPlanned;
-      if (!job.stage.compare_exchange_strong(expected, kFitting, std::memory_order_acq_rel))
-        continue;
-      make(job);
-      job.stage.store(kReady, std::memory_order_release);
+    // The next pass's guesses first: the visits reach this pass's jobs soon after it starts, so
+    // racing them there mostly ends with a visit waiting for the fit being made (the helper
+    // then stays just behind the visits for the rest of the pass), while the guesses are needed
+    // only when the next pass starts. What is left of this pass's plan comes after.
+    for (Plan* plan : {&next_, &now_}) {
+      for (std::size_t j = 0; j < plan->count() && !abandon_.load(std::memory_order_relaxed); ++j) {
+        int expected = kPlanned;
+        if (!plan->stage[j].compare_exchange_strong(expected, kFitting, std::memory_order_acq_rel))
+          continue;
+        make(plan->jobs[j]);
+        plan->stage[j].store(kReady, std::memory_order_release);
+      }
     }
     plan_.store(kNoPlan);
   }

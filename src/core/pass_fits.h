@@ -10,16 +10,24 @@
 // takes the helper's fit if it was made for exactly the K(p) it fits, and otherwise (not made yet,
 // or a guess gone stale) fits itself. Either way the fit is the same function of the same input:
 // results are identical, bit for bit, with or without the helper.
+//
+// A pass ahead: once this pass's fits are made, the helper goes on with the next pass's, guessing
+// that each point of the plan is visited once and stays pending (its K then one larger again).
+// The next pass takes those that guessed right. Without them the helper started every pass
+// together with the visits and, on the paper's files, where a pass is 40-200 visits, mostly ran
+// just behind them: the visit waited for the fit it was making (docs/performance.md, 12th round).
 #pragma once
 
 #include <atomic>
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <optional>
 #include <span>
 #include <thread>
 #include <vector>
 
+#include "core/curves.h"  // kNone
 #include "core/fit_state.h"
 #include "core/spatial_order.h"
 
@@ -49,11 +57,14 @@ class PassFits {
   PassFits& operator=(const PassFits&) = delete;
 
   /// At the start of a pass, before its first visit (main thread): plans a fit for every point
-  /// of U with its next neighbourhood size. May extend neighbour caches (never K(p) itself).
+  /// of U with its next neighbourhood size (taking those the previous pass guessed right), and a
+  /// guess at the next pass's, one larger. May extend neighbour caches (never K(p) itself).
   void start_pass(ConnectState& st);
   /// At the start of visit(p), before K(p) changes: p's planned fit if it was made for the first
   /// `size` entries of K(p) (the size after this visit's growth). Either way p's plan is
-  /// withdrawn (waiting for the helper if it is fitting p right now).
+  /// withdrawn (waiting for the helper if it is fitting p right now), and so is p's guess for
+  /// the next pass once this visit reaches its size (the guess would be stale, and past it the
+  /// visit may move the neighbour cache the guess reads).
   std::optional<PointFit> claim(std::uint32_t p, std::size_t size);
   /// Stops planning: waits until the helper no longer reads the state (call before the state
   /// changes other than through visits, and before it is destroyed).
@@ -61,42 +72,70 @@ class PassFits {
 
   /// Fits made ahead and taken by a visit (a measure, not a decision).
   [[nodiscard]] std::uint64_t used() const { return used_; }
+  /// Of those, the ones made during the previous pass, as a guess at this pass's K(p).
+  [[nodiscard]] std::uint64_t carried() const { return carried_; }
 
  private:
   enum Stage : int { kPlanned, kFitting, kReady, kWithdrawn };
-  struct Job {
-    std::uint32_t p = 0;
-    std::uint32_t size = 0;
-    const std::uint32_t* neighbours = nullptr;  // K(p)'s cache: stable until p's claim
-    std::atomic<int> stage{kPlanned};
+  /// A fit made by the helper. It lives in a pool and moves from plan to plan by index, so that
+  /// taking last pass's guess into this pass's plan copies nothing, and the main thread touches
+  /// what the helper wrote only in the visit that takes it (each such cache line is a transfer
+  /// between cores).
+  struct Made {
     bool failed = false;
     PointFit fit;  // its side lists empty: they travel in `sides`, below
-    // L0 then L1 (n0 entries of L0), in storage the job owns: memory the helper allocates and
+    // L0 then L1 (n0 entries of L0), in storage the record owns: memory the helper allocates and
     // the main thread later frees goes back to the helper's malloc arena under its lock, which
     // cost as much as the fits saved (docs/performance.md, tenth round). The visit copies them.
     std::vector<std::uint32_t> sides;
     std::uint32_t n0 = 0;
   };
+  /// What to fit: written by the main thread while planning only.
+  struct Job {
+    std::uint32_t p = 0;
+    std::uint32_t size = 0;
+    const std::uint32_t* neighbours = nullptr;  // K(p)'s cache: stable while the job is planned
+    std::uint32_t made = 0;                     // its record in the pool
+  };
+  /// Jobs in the order the helper makes them, their stages, and the map from samples to them.
+  struct Plan {
+    std::vector<Job> jobs;
+    std::unique_ptr<std::atomic<int>[]> stage;  // one per job (the only part both threads write)
+    std::size_t capacity = 0;                   // of `stage`
+    std::vector<std::uint32_t> of;              // sample -> its job, or kNone (lazy)
+    [[nodiscard]] std::size_t count() const { return jobs.size(); }
+  };
 
   void run();
-  void make(Job& job) const;
-  void park();  // waits until the helper has stopped touching jobs_
+  void make(const Job& job);
+  /// Adds a job for p to `plan` (stage planned), with a fresh record or the given one.
+  std::uint32_t add(Plan& plan, std::uint32_t p, std::uint32_t size,
+                    const std::uint32_t* neighbours, std::uint32_t made = kNone);
+  /// Takes job j of `plan` from the helper (waits if it is making it right now) and unmaps it;
+  /// true if its fit is made.
+  static bool withdraw(Plan& plan, std::uint32_t j);
+  /// Returns the records of every job still in `plan` (those not taken) and empties it.
+  void clear(Plan& plan);
+  void park();  // waits until the helper has stopped touching the plans
 
   std::span<const Point> points_;
   std::size_t min_size_;
   Mode mode_;
-  std::unique_ptr<Job[]> jobs_;  // the plan of the current pass, in visit order
-  std::size_t job_count_ = 0, job_capacity_ = 0;
-  std::size_t samples_;                // st.size()
-  std::vector<std::uint32_t> job_of_;  // sample -> its job in the current plan, or kNone (lazy)
-  std::vector<std::uint32_t> order_;   // scratch: U in visit order
-  std::uint64_t used_ = 0;
+  std::size_t samples_;  // st.size()
+  // This pass's plan, the guesses at the next pass's fits, and (within start_pass() only) the
+  // guesses made during the previous pass.
+  Plan now_, next_, last_;
+  std::deque<Made> made_;                  // the records (a deque: they never move)
+  std::vector<std::uint32_t> free_made_;  // records no job holds
+  std::vector<std::uint32_t> order_;  // scratch: U in visit order
+  std::uint64_t used_ = 0, carried_ = 0;
   std::size_t largest_ = 0;  // the largest fit size a visit has asked for
 
   // Hand-over between the main thread and the helper. A plan is published (main), then either
-  // taken (helper: it walks the jobs) or retracted (main, at the end of a pass it was not taken
-  // in), and a taken plan is done when the helper has finished or abandoned the walk.
-  enum Plan : int { kNoPlan, kPublished, kTaken };
+  // taken (helper: it walks now_'s jobs, then next_'s) or retracted (main, at the end of a pass
+  // it was not taken in), and a taken plan is done when the helper has finished or abandoned the
+  // walk.
+  enum PlanStage : int { kNoPlan, kPublished, kTaken };
   std::atomic<int> plan_{kNoPlan};
   std::atomic<std::uint64_t> generation_{0};  // bumped with every plan, and to stop the helper
   std::atomic<bool> abandon_{false};          // main asks the helper to stop walking
