@@ -153,6 +153,36 @@ void check_growing(const std::vector<Point>& pts, std::size_t stride, const std:
     }
     EXPECT_FALSE(b.grow(index, s)) << what;
     EXPECT_EQ(prefetch, kept) << what;
+
+    // A fetch made elsewhere (GrowingNeighbors::fetch from a copy of the cache, as PassFits'
+    // helper makes it) and adopted is the cache ensure_cached() would have made.
+    GrowingNeighbors c, d;
+    for (std::size_t size = 1; size + 1 <= n; size = size * 2 + 1) {
+      c.grow_to(index, s, size);
+      d.grow_to(index, s, size);
+      const std::size_t want = size + 1;
+      ASSERT_EQ(c.needs_fetch(index, want), d.needs_fetch(index, want));
+      if (!c.needs_fetch(index, want)) continue;
+      std::vector<std::uint32_t> made = GrowingNeighbors::fetch(index, s, want, c.cached());
+      c.adopt(std::move(made));
+      d.ensure_cached(index, s, want);
+      ASSERT_FALSE(c.needs_fetch(index, want)) << what;
+      ASSERT_EQ(std::vector<std::uint32_t>(c.cached().begin(), c.cached().end()),
+                std::vector<std::uint32_t>(d.cached().begin(), d.cached().end()))
+          << what << " sample " << s << " k " << want;
+      ASSERT_EQ(c.size(), size) << what << ": adopting leaves K(p) as it was";
+    }
+    if (n >= 4) {
+      // Only a longer list with the same start is taken.
+      GrowingNeighbors e;
+      e.grow_to(index, s, 2);
+      std::vector<std::uint32_t> wrong(e.cached().begin(), e.cached().end());
+      wrong.push_back(wrong.front());
+      std::swap(wrong[0], wrong[1]);
+      EXPECT_THROW(e.adopt(std::move(wrong)), std::logic_error) << what;
+      std::vector<std::uint32_t> same(e.cached().begin(), e.cached().end());
+      EXPECT_THROW(e.adopt(std::move(same)), std::logic_error) << what << ": not longer";
+    }
   }
 }
 

@@ -32,6 +32,7 @@ struct LoopResult {
   std::uint64_t passes = 0;
   std::uint64_t used = 0;     // fits the visits took from PassFits
   std::uint64_t carried = 0;  // of those, made in the pass before as a guess
+  std::uint64_t adopted = 0;  // neighbour fetches made ahead and taken
 };
 
 enum class Ahead { none, synchronous, helper_thread };
@@ -48,7 +49,7 @@ LoopResult run(const std::vector<Point>& pts, Ahead ahead, std::size_t min_size)
   if (fits) fits->finish();
   LoopResult r{
       st.links, st.state,    {}, {}, st.counters, st.pending->passes(), fits ? fits->used() : 0,
-      fits ? fits->carried() : 0};
+      fits ? fits->carried() : 0, fits ? fits->adopted() : 0};
   for (const PointFit& f : st.fit) {
     r.sides.emplace_back(f.side.all().begin(), f.side.all().end());
     r.sides.back().push_back(static_cast<std::uint32_t>(f.side[0].size()));  // where L1 starts
@@ -110,6 +111,9 @@ TEST(PassFits, SynchronousHandOverLeavesTheLoopUnchanged) {
     for (State s : plain.state) first_visits += s != State::unvisited;
     EXPECT_GT(ahead.carried, (ahead.used - std::min(ahead.used, first_visits)) * 8 / 10)
         << "of " << ahead.used << " fits taken";
+    // Neighbourhoods that outgrow their cache get the fetch made with the guess (the caches
+    // double: a few per point; 23 on the spiral, over 1,000 on the noisy circles).
+    EXPECT_GT(ahead.adopted, 10u);
   }
 }
 

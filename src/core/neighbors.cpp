@@ -231,30 +231,44 @@ void GrowingNeighbors::grow_to(const NeighborIndex& index, std::uint32_t self, s
 
 void GrowingNeighbors::ensure_cached(const NeighborIndex& index, std::uint32_t self,
                                      std::size_t k) {
+  if (needs_fetch(index, k)) own_ = fetch(index, self, k, cached());
+}
+
+bool GrowingNeighbors::needs_fetch(const NeighborIndex& index, std::size_t k) const {
+  return std::min(k, index.size() > 0 ? index.size() - 1 : 0) > cached().size();
+}
+
+std::vector<std::uint32_t> GrowingNeighbors::fetch(const NeighborIndex& index, std::uint32_t self,
+                                                   std::size_t k,
+                                                   std::span<const std::uint32_t> cache) {
   k = std::min(k, index.size() > 0 ? index.size() - 1 : 0);
-  const std::span<const std::uint32_t> cache = cached();
-  if (k > cache.size()) {
-    const std::size_t fetch = std::min(std::max<std::size_t>({k, 2 * cache.size(), 8}),
-                                       index.size() - 1);
-    // Where the next radius search should reach (a guess; too small costs another search, never
-    // a wrong list): the count of the outer quarter of the cache, over the distance it spans,
-    // extrapolated linearly (and 10 % more). On a curve through the sample that is the distance
-    // of the last cached neighbour scaled by fetch / cached; on a curve passing at a distance
-    // (an outlier's neighbourhood), where all of them lie at nearly the same distance, it widens
-    // by little, where scaling the distance would take in a long arc of the curve.
-    double hint = 0.0, step = 0.0;
-    if (const std::size_t have = cache.size(); have >= 16) {
-      const Point a = index.points()[self];
-      const double last = std::sqrt(squared_distance(a, index.points()[cache.back()]));
-      const Point inner = index.points()[cache[have - have / 4]];  // the outer quarter's start
-      const double quarter = std::sqrt(squared_distance(a, inner));
-      step = 1.1 * (last - quarter) * static_cast<double>(fetch - have) /
-             static_cast<double>(have / 4);
-      if (last > 0.0 && std::isfinite(step)) hint = (last + step) * (last + step);
-      else step = 0.0;
-    }
-    own_ = index.nearest_others(self, fetch, hint, step);
+  const std::size_t count =
+      std::min(std::max<std::size_t>({k, 2 * cache.size(), 8}), index.size() - 1);
+  // Where the next radius search should reach (a guess; too small costs another search, never
+  // a wrong list): the count of the outer quarter of the cache, over the distance it spans,
+  // extrapolated linearly (and 10 % more). On a curve through the sample that is the distance
+  // of the last cached neighbour scaled by count / cached; on a curve passing at a distance
+  // (an outlier's neighbourhood), where all of them lie at nearly the same distance, it widens
+  // by little, where scaling the distance would take in a long arc of the curve.
+  double hint = 0.0, step = 0.0;
+  if (const std::size_t have = cache.size(); have >= 16) {
+    const Point a = index.points()[self];
+    const double last = std::sqrt(squared_distance(a, index.points()[cache.back()]));
+    const Point inner = index.points()[cache[have - have / 4]];  // the outer quarter's start
+    const double quarter = std::sqrt(squared_distance(a, inner));
+    step = 1.1 * (last - quarter) * static_cast<double>(count - have) /
+           static_cast<double>(have / 4);
+    if (last > 0.0 && std::isfinite(step)) hint = (last + step) * (last + step);
+    else step = 0.0;
   }
+  return index.nearest_others(self, count, hint, step);
+}
+
+void GrowingNeighbors::adopt(std::vector<std::uint32_t>&& longer) {
+  if (longer.size() <= cached().size() ||
+      !std::equal(cached().begin(), cached().end(), longer.begin()))
+    throw std::logic_error("GrowingNeighbors::adopt: not a longer list of the same neighbours");
+  own_ = std::move(longer);
 }
 
 void GrowingNeighbors::borrow(std::span<const std::uint32_t> nearest) {

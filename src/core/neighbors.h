@@ -79,6 +79,16 @@ class GrowingNeighbors {
   /// Makes the cache hold at least min(k, N - 1) samples (fetching in doubling batches), without
   /// growing K(p). It touches only this list, so lists can be filled in parallel.
   void ensure_cached(const NeighborIndex& index, std::uint32_t self, std::size_t k);
+  /// True when ensure_cached(index, self, k) would fetch (the cache holds fewer than
+  /// min(k, N - 1) samples).
+  [[nodiscard]] bool needs_fetch(const NeighborIndex& index, std::size_t k) const;
+  /// The cache ensure_cached(index, self, k) makes from `cache` when it fetches: pure, so another
+  /// thread can make it ahead from a copy of the cache's span (PassFits), for adopt().
+  static std::vector<std::uint32_t> fetch(const NeighborIndex& index, std::uint32_t self,
+                                          std::size_t k, std::span<const std::uint32_t> cache);
+  /// Replaces the cache by `longer`, which must begin with it (throws std::logic_error if not):
+  /// a fetch made elsewhere. K(p) is unchanged.
+  void adopt(std::vector<std::uint32_t>&& longer);
   /// Appends the next nearest sample; false when already exhausted.
   bool grow(const NeighborIndex& index, std::uint32_t self);
   /// Takes `nearest` (the first neighbours of the sample, in order, from storage that outlives

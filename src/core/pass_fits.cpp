@@ -25,7 +25,7 @@ void relax() {
 }  // namespace
 
 PassFits::PassFits(const ConnectState& st, std::size_t min_size, Mode mode)
-    : points_(st.points), min_size_(min_size), mode_(mode), samples_(st.size()) {}
+    : index_(st.index), points_(st.points), min_size_(min_size), mode_(mode), samples_(st.size()) {}
 
 PassFits::PassFits(const ConnectState& st) : PassFits(st, min_size_for(st.size())) {}
 
@@ -41,6 +41,7 @@ PassFits::~PassFits() {
 
 void PassFits::make(const Job& job) {
   Made& out = made_[job.made];
+  out.more_for = 0;
   try {
     out.failed = false;
     out.fit = make_fit(points_, job.p, {job.neighbours, job.size}, SideOrder::if_conforming);
@@ -49,13 +50,20 @@ void PassFits::make(const Job& job) {
     out.sides.assign(l0.begin(), l0.end());
     out.sides.insert(out.sides.end(), l1.begin(), l1.end());
     out.fit.side = SideLists();  // freed here, on the thread that allocated it
+    if (job.fetch_for > 0) {
+      // Into the buffer the main thread reserved for it: assign() within its capacity.
+      const std::vector<std::uint32_t> list =
+          GrowingNeighbors::fetch(index_, job.p, job.fetch_for, {job.neighbours, job.cached});
+      out.more.assign(list.begin(), list.end());
+      out.more_for = job.fetch_for;
+    }
   } catch (...) {
     out.failed = true;  // the visit fits it itself (and meets the error there, if any)
   }
 }
 
 std::uint32_t PassFits::add(Plan& plan, std::uint32_t p, std::uint32_t size,
-                            const std::uint32_t* neighbours, std::uint32_t made) {
+                            std::span<const std::uint32_t> cache, std::uint32_t made) {
   if (made == kNone) {
     if (free_made_.empty()) {
       made = static_cast<std::uint32_t>(made_.size());
@@ -75,7 +83,7 @@ std::uint32_t PassFits::add(Plan& plan, std::uint32_t p, std::uint32_t size,
     plan.stage = std::move(larger);
     plan.capacity = grown;
   }
-  plan.jobs.push_back({p, size, neighbours, made});
+  plan.jobs.push_back({p, size, cache.data(), static_cast<std::uint32_t>(cache.size()), made, 0});
   plan.stage[j].store(kPlanned, std::memory_order_relaxed);
   plan.of[p] = j;
   return j;
@@ -96,7 +104,10 @@ void PassFits::clear(Plan& plan) {
   for (std::size_t j = 0; j < plan.jobs.size(); ++j) {
     const Job& job = plan.jobs[j];
     plan.of[job.p] = kNone;
-    if (job.made != kNone) free_made_.push_back(job.made);  // else taken by a visit or a plan
+    if (job.made == kNone) continue;  // taken by a visit or into another plan
+    free_made_.push_back(job.made);
+    // A fetch not taken: its buffer goes (the next job reserves what it needs).
+    if (job.fetch_for > 0) std::vector<std::uint32_t>().swap(made_[job.made].more);
   }
   plan.jobs.clear();
 }
@@ -145,20 +156,31 @@ void PassFits::start_pass(ConnectState& st) {
     const bool now = size + 1 >= min_size_;
     const bool next = size + 2 >= min_size_ && size + 1 < n;
     if (!now && !next) continue;
+    // Last pass's guess for q, if it was made: its fetch of more neighbours, if it made one for
+    // what is needed now, and its fit, if made for this size.
+    const std::uint32_t g = last_.of[q];
+    Job* guess = g != kNone && last_.stage[g].load(std::memory_order_relaxed) == kReady &&
+                         !made_[last_.jobs[g].made].failed
+                     ? &last_.jobs[g]
+                     : nullptr;
+    const std::size_t need = next ? size + 1 : size;
+    if (guess && st.knn[q].needs_fetch(st.index, need)) {
+      Made& m = made_[guess->made];
+      if (m.more_for == need) {
+        st.knn[q].adopt(std::move(m.more));
+        ++adopted_;
+      }
+      m.more_for = 0;
+    }
     // A job reads q's neighbour cache, so it must hold the whole neighbourhood now: the visits
     // then grow K(q) inside it, and nothing else touches it while the job is planned.
-    st.knn[q].ensure_cached(st.index, q, next ? size + 1 : size);
-    const std::uint32_t* cache = st.knn[q].cached().data();
+    st.knn[q].ensure_cached(st.index, q, need);
+    const std::span<const std::uint32_t> cache = st.knn[q].cached();
     if (now) {
-      // Last pass's guess, if it was made for this size: its record moves into this plan.
       std::uint32_t made = kNone;
-      if (const std::uint32_t g = last_.of[q]; g != kNone) {
-        Job& guess = last_.jobs[g];
-        if (guess.size == size && last_.stage[g].load(std::memory_order_relaxed) == kReady &&
-            !made_[guess.made].failed) {
-          made = guess.made;
-          guess.made = kNone;
-        }
+      if (guess && guess->size == size) {
+        made = guess->made;
+        guess->made = kNone;
       }
       const std::uint32_t j = add(now_, q, static_cast<std::uint32_t>(size), cache, made);
       if (made != kNone) {
@@ -169,8 +191,17 @@ void PassFits::start_pass(ConnectState& st) {
       }
     }
     if (next) {
-      add(next_, q, static_cast<std::uint32_t>(size + 1), cache);
+      const std::uint32_t j = add(next_, q, static_cast<std::uint32_t>(size + 1), cache);
       work += size + 2;
+      // If the guess holds, the next plan asks for one more neighbour than the guess fits
+      // (above): when the cache cannot give it, the helper fetches it after the fit.
+      const std::size_t then = size + 2;
+      if (then + 1 >= min_size_ && then < n && st.knn[q].needs_fetch(st.index, then)) {
+        Job& job = next_.jobs[j];
+        job.fetch_for = static_cast<std::uint32_t>(then);
+        made_[job.made].more.reserve(
+            std::min(std::max<std::size_t>({then, 2 * cache.size(), 8}), n - 1));
+      }
     }
   }
   clear(last_);

@@ -29,6 +29,7 @@
 
 #include "core/curves.h"  // kNone
 #include "core/fit_state.h"
+#include "core/neighbors.h"
 #include "core/spatial_order.h"
 
 namespace fitconnect::detail {
@@ -74,6 +75,8 @@ class PassFits {
   [[nodiscard]] std::uint64_t used() const { return used_; }
   /// Of those, the ones made during the previous pass, as a guess at this pass's K(p).
   [[nodiscard]] std::uint64_t carried() const { return carried_; }
+  /// Neighbour fetches the helper made ahead and a neighbour cache took (GrowingNeighbors::adopt).
+  [[nodiscard]] std::uint64_t adopted() const { return adopted_; }
 
  private:
   enum Stage : int { kPlanned, kFitting, kReady, kWithdrawn };
@@ -89,13 +92,20 @@ class PassFits {
     // cost as much as the fits saved (docs/performance.md, tenth round). The visit copies them.
     std::vector<std::uint32_t> sides;
     std::uint32_t n0 = 0;
+    // For a guess whose point will need more neighbours cached when the next pass is planned:
+    // that fetch, made ahead (GrowingNeighbors::fetch()), in a buffer the main thread reserved
+    // (so that the cache adopting it never frees a block of the helper's arena).
+    std::vector<std::uint32_t> more;
+    std::uint32_t more_for = 0;  // the k it was fetched for (0: none)
   };
   /// What to fit: written by the main thread while planning only.
   struct Job {
     std::uint32_t p = 0;
     std::uint32_t size = 0;
     const std::uint32_t* neighbours = nullptr;  // K(p)'s cache: stable while the job is planned
+    std::uint32_t cached = 0;                   // the length of that cache
     std::uint32_t made = 0;                     // its record in the pool
+    std::uint32_t fetch_for = 0;  // a guess: fetch for this k after fitting (0: no fetch)
   };
   /// Jobs in the order the helper makes them, their stages, and the map from samples to them.
   struct Plan {
@@ -110,7 +120,7 @@ class PassFits {
   void make(const Job& job);
   /// Adds a job for p to `plan` (stage planned), with a fresh record or the given one.
   std::uint32_t add(Plan& plan, std::uint32_t p, std::uint32_t size,
-                    const std::uint32_t* neighbours, std::uint32_t made = kNone);
+                    std::span<const std::uint32_t> cache, std::uint32_t made = kNone);
   /// Takes job j of `plan` from the helper (waits if it is making it right now) and unmaps it;
   /// true if its fit is made.
   static bool withdraw(Plan& plan, std::uint32_t j);
@@ -118,6 +128,7 @@ class PassFits {
   void clear(Plan& plan);
   void park();  // waits until the helper has stopped touching the plans
 
+  const NeighborIndex& index_;
   std::span<const Point> points_;
   std::size_t min_size_;
   Mode mode_;
@@ -128,7 +139,7 @@ class PassFits {
   std::deque<Made> made_;                  // the records (a deque: they never move)
   std::vector<std::uint32_t> free_made_;  // records no job holds
   std::vector<std::uint32_t> order_;  // scratch: U in visit order
-  std::uint64_t used_ = 0, carried_ = 0;
+  std::uint64_t used_ = 0, carried_ = 0, adopted_ = 0;
   std::size_t largest_ = 0;  // the largest fit size a visit has asked for
 
   // Hand-over between the main thread and the helper. A plan is published (main), then either
