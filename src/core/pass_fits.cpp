@@ -143,15 +143,26 @@ void PassFits::start_pass(ConnectState& st) {
     if (plan->of.empty()) plan->of = large_vector<std::uint32_t>(samples_, kNone);
   st.pending->pending_in_order(order_);
   const std::size_t n = st.size();
-  std::size_t work = 0;
+  // The size of K(q) after its visit in this pass (§5.4 C), if that visit refits (0 if not);
+  // after its visit in the next pass, if it is visited once in this one and stays pending, it is
+  // one more.
+  auto size_now = [&](std::uint32_t q) -> std::size_t {
+    if (st.state[q] == State::unvisited) return 2;
+    return st.knn[q].exhausted(st.index) ? 0 : st.knn[q].size() + 1;
+  };
+  if (mode_ == Mode::helper_thread && !helper_.joinable()) {
+    // No helper yet: plan only once there is enough work for one (small inputs never start it,
+    // and their visits should not pay for plans nobody makes).
+    std::size_t work = 0;
+    for (std::uint32_t q : order_)
+      if (const std::size_t size = size_now(q); size + 2 >= min_size_) work += 2 * size + 3;
+    if (work < kWorthAThread) {
+      clear(last_);
+      return;
+    }
+  }
   for (std::uint32_t q : order_) {
-    // The size of K(q) after its visit in this pass (§5.4 C), if that visit refits, and after
-    // its visit in the next pass, if it is visited once in this one and stays pending.
-    std::size_t size = 0;
-    if (st.state[q] == State::unvisited)
-      size = 2;
-    else if (!st.knn[q].exhausted(st.index))
-      size = st.knn[q].size() + 1;
+    const std::size_t size = size_now(q);
     if (size == 0) continue;
     const bool now = size + 1 >= min_size_;
     const bool next = size + 2 >= min_size_ && size + 1 < n;
@@ -186,13 +197,10 @@ void PassFits::start_pass(ConnectState& st) {
       if (made != kNone) {
         now_.stage[j].store(kReady, std::memory_order_relaxed);
         ++carried_;
-      } else {
-        work += size + 1;
       }
     }
     if (next) {
       const std::uint32_t j = add(next_, q, static_cast<std::uint32_t>(size + 1), cache);
-      work += size + 2;
       // If the guess holds, the next plan asks for one more neighbour than the guess fits
       // (above): when the cache cannot give it, the helper fetches it after the fit.
       const std::size_t then = size + 2;
@@ -216,7 +224,6 @@ void PassFits::start_pass(ConnectState& st) {
     return;
   }
   if (!helper_.joinable()) {
-    if (work < kWorthAThread) return;  // the visits fit them; jobs stay planned
     try {
       helper_ = std::thread([this] { run(); });
     } catch (const std::exception&) {
