@@ -40,7 +40,7 @@ PassFits::~PassFits() {
 }
 
 void PassFits::make(const Job& job) {
-  Made& out = made_[job.made];
+  Made& out = *made_[job.made];
   out.more_for = 0;
   try {
     out.failed = false;
@@ -67,7 +67,7 @@ std::uint32_t PassFits::add(Plan& plan, std::uint32_t p, std::uint32_t size,
   if (made == kNone) {
     if (free_made_.empty()) {
       made = static_cast<std::uint32_t>(made_.size());
-      made_.emplace_back();
+      made_.push_back(std::make_unique<Made>());
     } else {
       made = free_made_.back();
       free_made_.pop_back();
@@ -107,7 +107,7 @@ void PassFits::clear(Plan& plan) {
     if (job.made == kNone) continue;  // taken by a visit or into another plan
     free_made_.push_back(job.made);
     // A fetch not taken: its buffer goes (the next job reserves what it needs).
-    if (job.fetch_for > 0) std::vector<std::uint32_t>().swap(made_[job.made].more);
+    if (job.fetch_for > 0) std::vector<std::uint32_t>().swap(made_[job.made]->more);
   }
   plan.jobs.clear();
 }
@@ -171,12 +171,12 @@ void PassFits::start_pass(ConnectState& st) {
     // what is needed now, and its fit, if made for this size.
     const std::uint32_t g = last_.of[q];
     Job* guess = g != kNone && last_.stage[g].load(std::memory_order_relaxed) == kReady &&
-                         !made_[last_.jobs[g].made].failed
+                         !made_[last_.jobs[g].made]->failed
                      ? &last_.jobs[g]
                      : nullptr;
     const std::size_t need = next ? size + 1 : size;
     if (guess && st.knn[q].needs_fetch(st.index, need)) {
-      Made& m = made_[guess->made];
+      Made& m = *made_[guess->made];
       if (m.more_for == need) {
         st.knn[q].adopt(std::move(m.more));
         ++adopted_;
@@ -207,7 +207,7 @@ void PassFits::start_pass(ConnectState& st) {
       if (then + 1 >= min_size_ && then < n && st.knn[q].needs_fetch(st.index, then)) {
         Job& job = next_.jobs[j];
         job.fetch_for = static_cast<std::uint32_t>(then);
-        made_[job.made].more.reserve(
+        made_[job.made]->more.reserve(
             std::min(std::max<std::size_t>({then, 2 * cache.size(), 8}), n - 1));
       }
     }
@@ -256,8 +256,8 @@ std::optional<PointFit> PassFits::claim(std::uint32_t p, std::size_t size) {
   Job& job = now_.jobs[j];
   const bool made = withdraw(now_, j);
   std::optional<PointFit> out;
-  if (made && job.size == size && !made_[job.made].failed) {
-    Made& m = made_[job.made];
+  if (made && job.size == size && !made_[job.made]->failed) {
+    Made& m = *made_[job.made];
     out = std::move(m.fit);
     const std::span<const std::uint32_t> sides(m.sides);
     out->side = SideLists(sides.first(m.n0), sides.subspan(m.n0));

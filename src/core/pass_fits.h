@@ -20,7 +20,6 @@
 
 #include <atomic>
 #include <cstdint>
-#include <deque>
 #include <memory>
 #include <optional>
 #include <span>
@@ -136,8 +135,8 @@ class PassFits {
   // This pass's plan, the guesses at the next pass's fits, and (within start_pass() only) the
   // guesses made during the previous pass.
   Plan now_, next_, last_;
-  std::deque<Made> made_;                  // the records (a deque: they never move)
-  std::vector<std::uint32_t> free_made_;  // records no job holds
+  std::vector<std::unique_ptr<Made>> made_;  // the records (they never move; none until a plan)
+  std::vector<std::uint32_t> free_made_;     // records no job holds
   std::vector<std::uint32_t> order_;  // scratch: U in visit order
   std::uint64_t used_ = 0, carried_ = 0, adopted_ = 0;
   std::size_t largest_ = 0;  // the largest fit size a visit has asked for
