@@ -124,7 +124,7 @@ void PassFits::finish() {
   park();
   clear(now_);
   clear(next_);
-  // Made fits are released with their records (they hold no side lists, only their copies).
+  // The records stay (with their buffers) for the next plan, or go with this object.
 }
 
 void PassFits::start_pass(ConnectState& st) {

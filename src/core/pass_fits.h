@@ -11,11 +11,12 @@
 // or a guess gone stale) fits itself. Either way the fit is the same function of the same input:
 // results are identical, bit for bit, with or without the helper.
 //
-// A pass ahead: once this pass's fits are made, the helper goes on with the next pass's, guessing
-// that each point of the plan is visited once and stays pending (its K then one larger again).
-// The next pass takes those that guessed right. Without them the helper started every pass
-// together with the visits and, on the paper's files, where a pass is 40-200 visits, mostly ran
-// just behind them: the visit waited for the fit it was making (docs/performance.md, 12th round).
+// A pass ahead: each plan also holds the next pass's fits, guessing that each point is visited
+// once in this pass and stays pending (its K then one larger again), and the helper makes those
+// first, then what the visits have not reached of this pass's. The next pass takes the guesses
+// that hold. Without them the helper started every pass together with the visits and, on the
+// paper's files, where a pass is 40-200 visits, mostly ran just behind them: the visit waited for
+// the fit it was making (docs/performance.md, 12th round).
 #pragma once
 
 #include <atomic>
@@ -97,7 +98,7 @@ class PassFits {
     std::vector<std::uint32_t> more;
     std::uint32_t more_for = 0;  // the k it was fetched for (0: none)
   };
-  /// What to fit: written by the main thread while planning only.
+  /// What to fit: written by the main thread only (the helper reads a job once it holds it).
   struct Job {
     std::uint32_t p = 0;
     std::uint32_t size = 0;
@@ -142,7 +143,7 @@ class PassFits {
   std::size_t largest_ = 0;  // the largest fit size a visit has asked for
 
   // Hand-over between the main thread and the helper. A plan is published (main), then either
-  // taken (helper: it walks now_'s jobs, then next_'s) or retracted (main, at the end of a pass
+  // taken (helper: it walks next_'s jobs, then now_'s) or retracted (main, at the end of a pass
   // it was not taken in), and a taken plan is done when the helper has finished or abandoned the
   // walk.
   enum PlanStage : int { kNoPlan, kPublished, kTaken };
