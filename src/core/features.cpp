@@ -1,6 +1,7 @@
 #include "core/features.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -230,7 +231,10 @@ bool try_sharp_corner(ConnectState& st, std::uint32_t p) {
     std::uint32_t exit = kNone;         // the partner outside D of the last point
     std::uint32_t first = kNone;        // the smallest order_of() of its CURVE points
   };
-  std::vector<Run> open_runs;
+  // Scratch kept between calls (one set per thread): this test runs on most non-conforming
+  // visits, and a heap block per open run was 2 % of the instructions on the noisy BUNNY.
+  thread_local std::array<Run, 2> open_runs;
+  std::size_t open_count = 0;
   for (std::uint32_t m : starts) {
     if (st.chain_marks.has(m, traced_tag)) continue;
     thread_local std::vector<std::uint32_t> seq[2];  // scratch: most runs are traced and dropped
@@ -258,18 +262,18 @@ bool try_sharp_corner(ConnectState& st, std::uint32_t p) {
       for (std::uint32_t x : s) st.chain_marks.stamp[x] = traced_tag;
     if (exits[0] && exits[1]) return false;  // 2. a through-run: nothing happens
     if (exits[0] == exits[1]) continue;
-    if (open_runs.size() == 2) return false;  // a third open run: a T-junction (unsupported)
-    Run run;
+    if (open_count == 2) return false;  // a third open run: a T-junction (unsupported)
+    Run& run = open_runs[open_count++];
     run.points.assign(seq[0].rbegin(), seq[0].rend());
     run.points.push_back(m);
     run.points.insert(run.points.end(), seq[1].begin(), seq[1].end());
     if (exits[0]) std::reverse(run.points.begin(), run.points.end());
     run.exit = exits[0] ? exit_point[0] : exit_point[1];
+    run.first = kNone;
     for (std::uint32_t x : run.points)
       if (st.state[x] == State::curve) run.first = std::min(run.first, st.order_of(x));
-    open_runs.push_back(std::move(run));
   }
-  if (open_runs.size() != 2) return false;  // more would be a T-junction (unsupported)
+  if (open_count != 2) return false;  // more would be a T-junction (unsupported)
   if (open_runs[1].first < open_runs[0].first) std::swap(open_runs[0], open_runs[1]);
   const auto d = f.side.all();
 
@@ -296,7 +300,8 @@ bool try_sharp_corner(ConnectState& st, std::uint32_t p) {
     const State s = st.state[x];
     return s == State::conforming || s == State::curve || s == State::terminus;
   };
-  std::vector<std::uint32_t> ends(d.begin(), d.end());
+  thread_local std::vector<std::uint32_t> ends;  // scratch
+  ends.assign(d.begin(), d.end());
   ends.push_back(p);
   for (const Run& run : open_runs) {
     const std::uint32_t fr = run.points.front();
