@@ -164,6 +164,9 @@ void check_growing(const std::vector<Point>& pts, std::size_t stride, const std:
       ASSERT_EQ(c.needs_fetch(index, want), d.needs_fetch(index, want));
       if (!c.needs_fetch(index, want)) continue;
       std::vector<std::uint32_t> made = GrowingNeighbors::fetch(index, s, want, c.cached());
+      // PassFits reserves the buffer for a fetch by this count before the helper makes it.
+      ASSERT_EQ(made.size(), GrowingNeighbors::fetch_count(index, want, c.cached().size()))
+          << what << " sample " << s << " k " << want;
       c.adopt(std::move(made));
       d.ensure_cached(index, s, want);
       ASSERT_FALSE(c.needs_fetch(index, want)) << what;

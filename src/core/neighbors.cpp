@@ -241,9 +241,7 @@ bool GrowingNeighbors::needs_fetch(const NeighborIndex& index, std::size_t k) co
 std::vector<std::uint32_t> GrowingNeighbors::fetch(const NeighborIndex& index, std::uint32_t self,
                                                    std::size_t k,
                                                    std::span<const std::uint32_t> cache) {
-  k = std::min(k, index.size() > 0 ? index.size() - 1 : 0);
-  const std::size_t count =
-      std::min(std::max<std::size_t>({k, 2 * cache.size(), 8}), index.size() - 1);
+  const std::size_t count = fetch_count(index, k, cache.size());
   // Where the next radius search should reach (a guess; too small costs another search, never
   // a wrong list): the count of the outer quarter of the cache, over the distance it spans,
   // extrapolated linearly (and 10 % more). On a curve through the sample that is the distance
@@ -262,6 +260,13 @@ std::vector<std::uint32_t> GrowingNeighbors::fetch(const NeighborIndex& index, s
     else step = 0.0;
   }
   return index.nearest_others(self, count, hint, step);
+}
+
+std::size_t GrowingNeighbors::fetch_count(const NeighborIndex& index, std::size_t k,
+                                          std::size_t cached) {
+  if (index.size() == 0) return 0;
+  return std::min(std::max<std::size_t>({std::min(k, index.size() - 1), 2 * cached, 8}),
+                  index.size() - 1);
 }
 
 void GrowingNeighbors::adopt(std::vector<std::uint32_t>&& longer) {

@@ -86,6 +86,9 @@ class GrowingNeighbors {
   /// thread can make it ahead from a copy of the cache's span (PassFits), for adopt().
   static std::vector<std::uint32_t> fetch(const NeighborIndex& index, std::uint32_t self,
                                           std::size_t k, std::span<const std::uint32_t> cache);
+  /// How many neighbours fetch(index, self, k, cache) returns for a cache of `cached` entries:
+  /// min(k, N - 1) or more (doubling the cache, at least 8), capped at N - 1.
+  static std::size_t fetch_count(const NeighborIndex& index, std::size_t k, std::size_t cached);
   /// Replaces the cache by `longer`, which must begin with it (throws std::logic_error if not):
   /// a fetch made elsewhere. K(p) is unchanged.
   void adopt(std::vector<std::uint32_t>&& longer);

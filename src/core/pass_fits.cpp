@@ -207,8 +207,7 @@ void PassFits::start_pass(ConnectState& st) {
       if (then + 1 >= min_size_ && then < n && st.knn[q].needs_fetch(st.index, then)) {
         Job& job = next_.jobs[j];
         job.fetch_for = static_cast<std::uint32_t>(then);
-        made_[job.made]->more.reserve(
-            std::min(std::max<std::size_t>({then, 2 * cache.size(), 8}), n - 1));
+        made_[job.made]->more.reserve(GrowingNeighbors::fetch_count(st.index, then, cache.size()));
       }
     }
   }
