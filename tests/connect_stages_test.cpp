@@ -193,12 +193,13 @@ TEST(FitState, TheOutlierFlagOfMakeFitIsIsFitOutlier) {
 }
 
 // Oracle for the side lists: a stable sort of K(p) by CircleFit::coordinate() (atan2), p first
-// among ties, read outward. Noisy arcs, scattered clusters and exact ties (repeated positions).
+// among ties, read outward. Noisy arcs, scattered clusters and exact ties (repeated positions);
+// one trial in nine has 100-470 points, whose noisy sides are sorted by the radix sort.
 TEST(FitState, SideOrderMatchesAStableSortByAngleAndLazyOrderingAgrees) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int trial = 0; trial < 400; ++trial) {
-    const std::size_t n = 3 + trial % 60;
+    const std::size_t n = trial % 9 == 4 ? 100 + 37 * (trial % 11) : 3 + trial % 60;
     const double noise = (trial % 4) * 0.15;
     std::vector<Point> pts;
     for (std::size_t i = 0; i < n; ++i) {

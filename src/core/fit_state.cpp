@@ -1,9 +1,12 @@
 #include "core/fit_state.h"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <type_traits>
 #include <utility>
 
 #include "core/geometry.h"
@@ -55,10 +58,91 @@ double order_key(const CircleFit& c, Point p, Point q) {
 
 using Keyed = std::pair<double, std::uint32_t>;  // (order key, kNN rank)
 
-/// Sorts by `less` (a strict total order), in O(n + moves): insertion sort while the input is
-/// nearly sorted, std::sort once the moves show it is not.
+// The two outward orders (§4.2), ties broken by kNN rank: L1 ascending, L0 descending.
+struct OutwardL0 {
+  bool operator()(const Keyed& a, const Keyed& b) const {
+    return a.first > b.first || (a.first == b.first && a.second > b.second);
+  }
+};
+struct OutwardL1 {
+  bool operator()(const Keyed& a, const Keyed& b) const { return a < b; }
+};
+
+/// The order key as an unsigned integer that sorts as the key compares (-0 and +0 equal): the
+/// sign bit set for keys >= 0, every bit flipped for keys < 0.
+std::uint64_t sortable_bits(double key) {
+  const std::uint64_t b = std::bit_cast<std::uint64_t>(key + 0.0);  // -0 + 0 = +0
+  return (b >> 63) != 0 ? ~b : b | (std::uint64_t{1} << 63);
+}
+
+/// Sorts v, whose ranks are a permutation of 0..n-1, by `less` (one of the two outward orders):
+/// a stable LSD radix sort on the top 32 bits of the key (no comparisons, so no mispredicted
+/// branches, which made std::sort the costlier half of sorting a noisy fit's sides), from rank
+/// order for L1 (ascending key, ties in rank order) and from reverse rank order by the
+/// complemented key for L0 (descending key, ties in reverse rank order); then an insertion sort
+/// by the full key, which only has to swap neighbours whose keys agree in those 32 bits.
+template <class Less>
+void radix_outward(std::span<Keyed> v, Less less) {
+  constexpr bool descending = std::is_same_v<Less, OutwardL0>;
+  struct Item {
+    std::uint32_t bits, rank;
+  };
+  constexpr int kDigits = 4;
+  thread_local std::vector<Keyed> by_rank;
+  thread_local std::vector<Item> from, to;
+  thread_local std::array<std::array<std::uint32_t, 256>, kDigits> count;
+  const std::size_t n = v.size();
+  by_rank.resize(n);
+  from.resize(n);
+  to.resize(n);
+  for (const Keyed& e : v) by_rank[e.second] = e;
+  for (auto& c : count) c.fill(0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Keyed& e = by_rank[descending ? n - 1 - i : i];
+    const std::uint64_t bits = descending ? ~sortable_bits(e.first) : sortable_bits(e.first);
+    const auto top = static_cast<std::uint32_t>(bits >> 32);
+    from[i] = {top, e.second};
+    for (int d = 0; d < kDigits; ++d) ++count[d][(top >> (8 * d)) & 0xff];
+  }
+  for (int d = 0; d < kDigits; ++d) {
+    auto& c = count[d];
+    if (c[(from[0].bits >> (8 * d)) & 0xff] == n) continue;  // one value: nothing to move
+    std::uint32_t sum = 0;
+    for (std::uint32_t& x : c) sum += std::exchange(x, sum);
+    for (std::size_t i = 0; i < n; ++i) to[c[(from[i].bits >> (8 * d)) & 0xff]++] = from[i];
+    from.swap(to);
+  }
+  // Many keys that agree in their top 32 bits (points on one ray from the centre, say) would make
+  // the insertion sort quadratic: past a budget of moves, std::sort finishes the job.
+  std::size_t budget = 4 * n + 32;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Keyed x = by_rank[from[i].rank];
+    std::size_t j = i;
+    for (; j > 0 && less(x, v[j - 1]); --j) v[j] = v[j - 1];
+    v[j] = x;
+    budget -= std::min(budget, i - j);
+    if (budget == 0) {
+      for (std::size_t k = i + 1; k < n; ++k) v[k] = by_rank[from[k].rank];
+      std::sort(v.begin(), v.end(), less);
+      return;
+    }
+  }
+}
+
+/// Sorts v (in kNN rank order, v[j].second == j) by `less`, one of the two outward orders
+/// (a strict total order), in O(n + moves): insertion sort while the input is nearly sorted (a
+/// noise-free fit's sides), a radix sort once the moves show it is not (std::sort below 48).
 template <class Less>
 void sort_nearly_sorted(std::span<Keyed> v, Less less) {
+  constexpr std::size_t kRadixFrom = 48;
+  if (v.size() >= kRadixFrom) {
+    // More than one descent in eight: far from sorted (a noisy fit), so skip the insertion sort
+    // that would only run out of moves.
+    std::size_t descents = 0;
+    for (std::size_t i = 1; i < v.size(); ++i)
+      descents += less(Keyed{v[i].first, 0}, Keyed{v[i - 1].first, 0}) ? 1 : 0;
+    if (8 * descents > v.size()) return radix_outward(v, less);
+  }
   std::size_t budget = 4 * v.size() + 32;
   for (std::size_t i = 1; i < v.size(); ++i) {
     const Keyed x = v[i];
@@ -67,7 +151,8 @@ void sort_nearly_sorted(std::span<Keyed> v, Less less) {
       v[j] = v[j - 1];
       if (--budget == 0) {
         v[j - 1] = x;  // keep v a permutation, then sort it outright
-        std::sort(v.begin(), v.end(), less);
+        if (v.size() < kRadixFrom) std::sort(v.begin(), v.end(), less);
+        else radix_outward(v, less);
         return;
       }
     }
@@ -101,16 +186,6 @@ bool closer_than(Point a, Point b, double limit) {
 }  // namespace
 
 namespace {
-
-// The two outward orders (§4.2), ties broken by kNN rank: L1 ascending, L0 descending.
-struct OutwardL0 {
-  bool operator()(const Keyed& a, const Keyed& b) const {
-    return a.first > b.first || (a.first == b.first && a.second > b.second);
-  }
-};
-struct OutwardL1 {
-  bool operator()(const Keyed& a, const Keyed& b) const { return a < b; }
-};
 
 /// Condition 3 on given far ends t0 (of L0) and t1 (of L1); both lists non-empty.
 /// `neighbours_checked`: the caller has already made sure no neighbour is at the centre.
@@ -173,6 +248,8 @@ PointFit make_fit(std::span<const Point> points, std::uint32_t p,
   std::uint32_t* const ids0 = ids[0].data();
   std::uint32_t* const ids1 = ids[1].data();
   std::uint32_t count0 = 0, count1 = 0, far0 = 0, far1 = 0;
+  // Both far keys start at 0: every L0 key is below it and every L1 key at or above it, so the
+  // first key of a side always takes the place of its far end, as "the only one so far" would.
   double far0_key = 0.0, far1_key = 0.0;
   double nearest_to_centre = std::numeric_limits<double>::infinity();
   const Point pc = gathered[0] - c.center;
@@ -184,28 +261,42 @@ PointFit make_fit(std::span<const Point> points, std::uint32_t p,
                                                        distance(gathered[0], gathered[n]))
                                         : OutlierBand{};
   std::size_t within_band = 0;
-  for (std::size_t j = 0; j < n; ++j) {
-    double key;
-    if (c.is_line) {
-      key = order_key(c, gathered[0], gathered[j + 1]);
-    } else {
+  // Puts neighbour j on its side, without a branch: which side a neighbour of a noisy fit falls
+  // on follows no pattern in kNN order, and a mispredicted branch per neighbour cost more than
+  // writing the entry to both lists (both have room for all n) and advancing only one of them
+  // (docs/performance.md, round 13). The far keys need no side test: an L1 key (>= 0) is never
+  // below far0_key (<= 0), nor an L0 key (< 0) at or above far1_key (>= 0).
+  auto place = [&](std::size_t j, double key) {
+    const std::uint32_t left = key < 0.0 ? 1u : 0u;
+    keyed0[count0] = {key, count0};
+    ids0[count0] = neighbours[j];
+    keyed1[count1] = {key, count1};
+    ids1[count1] = neighbours[j];
+    // Masks, all ones where this neighbour is the side's far end so far, else zero.
+    const std::uint32_t farther0 = 0u - static_cast<std::uint32_t>(key < far0_key);
+    const std::uint32_t farther1 = 0u - static_cast<std::uint32_t>(key >= far1_key);
+    far0 ^= (far0 ^ count0) & farther0;
+    far1 ^= (far1 ^ count1) & farther1;
+    far0_key = std::min(far0_key, key);
+    far1_key = std::max(far1_key, key);
+    count0 += left;
+    count1 += 1u - left;
+  };
+  if (c.is_line) {
+    for (std::size_t j = 0; j < n; ++j) place(j, order_key(c, gathered[0], gathered[j + 1]));
+  } else {
+    for (std::size_t j = 0; j < n; ++j) {
       // order_key(), written out to share q - c with the centre test.
       const Point b = gathered[j + 1] - c.center;
       const double cr = cross(pc, b), dt = dot(pc, b), d = std::abs(cr) + std::abs(dt);
       const double b2 = squared_norm(b);
       nearest_to_centre = std::min(nearest_to_centre, b2);
       within_band += (b2 > band.lo) & (b2 < band.hi);
+      // u with the sign of cr (cr < 0: -u), by flipping its sign bit, not by a branch; at d = 0
+      // cr is zero too, so the key is +0 as order_key() has it.
       const double u = d == 0.0 ? 0.0 : 1.0 - dt / d;
-      key = d == 0.0 ? 0.0 : cr >= 0.0 ? u : -u;
-    }
-    if (key < 0.0) {
-      if (count0 == 0 || key < far0_key) far0 = count0, far0_key = key;
-      keyed0[count0] = {key, count0};
-      ids0[count0++] = neighbours[j];
-    } else {
-      if (count1 == 0 || key >= far1_key) far1 = count1, far1_key = key;
-      keyed1[count1] = {key, count1};
-      ids1[count1++] = neighbours[j];
+      const std::uint64_t flip = static_cast<std::uint64_t>(cr < 0.0) << 63;
+      place(j, std::bit_cast<double>(std::bit_cast<std::uint64_t>(u) ^ flip));
     }
   }
   fit.side = SideLists({ids[0].data(), count0}, {ids[1].data(), count1});
