@@ -446,8 +446,12 @@ bool is_consistent(const ConnectState& st, std::uint32_t n) {
     if (st.side_in(n, t) != i) return false;  // rule 2: slot/side correspondence
     const auto list = st.fit[n].side[i];
     const std::uint32_t walked = mark_chain(st, n, i, list);
-    for (std::uint32_t x : list)  // rule 3: every fixed point on this side is on n's chain
-      if (is_on_curve(st.state[x]) && !st.chain_marks.has(x, walked)) return false;
+    // Rule 3: every fixed point on this side is on n's chain. Nearly every call finds the side
+    // consistent and reads the whole list, so the test is accumulated without a branch per point.
+    bool foreign = false;
+    for (std::uint32_t x : list)
+      foreign |= is_on_curve(st.state[x]) & !st.chain_marks.has(x, walked);
+    if (foreign) return false;
   }
   return true;
 }

@@ -209,15 +209,20 @@ bool try_sharp_corner(ConnectState& st, std::uint32_t p) {
   const PointFit& f = st.fit[p];
   const auto pts = st.points;
   // Membership in D and in the traced runs by marks: O(1) per test (D can be large).
-  thread_local std::vector<std::uint32_t> starts;
-  starts.clear();
+  // D's CURVE points, collected without a branch per point (written always, counted if CURVE).
+  thread_local std::vector<std::uint32_t> curve_points;
+  const auto all = f.side.all();
+  if (curve_points.size() < all.size()) curve_points.resize(all.size());
+  std::size_t curve_count = 0;
   const std::uint32_t in_d_tag = st.side_marks.fresh();
-  for (std::uint32_t q : f.side.all()) {
+  for (std::uint32_t q : all) {
     st.side_marks.stamp[q] = in_d_tag;
-    if (st.state[q] == State::curve) starts.push_back(q);
+    curve_points[curve_count] = q;
+    curve_count += st.state[q] == State::curve ? 1 : 0;
   }
   // Two open runs need two CURVE points in D: most non-conforming visits stop here.
-  if (starts.size() < 2) return false;
+  if (curve_count < 2) return false;
+  const std::span<const std::uint32_t> starts(curve_points.data(), curve_count);
   auto in_d = [&](std::uint32_t x) { return x != kNone && st.side_marks.has(x, in_d_tag); };
   const std::uint32_t traced_tag = st.chain_marks.fresh();
 
