@@ -246,6 +246,46 @@ TEST(FitState, SideOrderMatchesAStableSortByAngleAndLazyOrderingAgrees) {
   }
 }
 
+// The radix sort of a noisy side orders by the top 32 bits of the key and leaves the rest to an
+// insertion sort, which gives up past a budget of moves (then std::sort): a dense cluster whose
+// keys agree in those bits, in scrambled k-NN order, takes that way. Oracle as above.
+TEST(FitState, SideOrderHoldsForAClusterWhoseKeysAgreeInTheirLeadingBits) {
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<Point> pts{{1.0, 0.0}};
+    for (int i = 0; i < 40; ++i) {  // the arc that fixes the circle, on both sides of p
+      const double t = 1.2 * u(rng);
+      pts.push_back({std::cos(t), std::sin(t)});
+    }
+    const std::size_t cluster = 100 + 20 * static_cast<std::size_t>(trial);
+    const double at = 0.3 + 0.2 * u(rng);
+    for (std::size_t i = 0; i < cluster; ++i) {  // within 1e-9 rad, radii apart by up to 1e-4
+      const double t = at + 1e-9 * u(rng), r = 1.0 + 1e-4 * u(rng);
+      pts.push_back({r * std::cos(t), r * std::sin(t)});
+    }
+    std::vector<std::uint32_t> knn = all_but(0, pts.size());
+    std::stable_sort(knn.begin(), knn.end(), [&](std::uint32_t a, std::uint32_t b) {
+      return squared_distance(pts[a], pts[0]) < squared_distance(pts[b], pts[0]);
+    });
+    const PointFit fit = make_fit(pts, 0, knn);
+    ASSERT_TRUE(fit.circle.valid);
+    std::vector<std::pair<double, std::uint32_t>> oracle;
+    for (std::uint32_t j = 0; j < knn.size(); ++j)
+      oracle.emplace_back(fit.circle.coordinate(pts[0], pts[knn[j]]), j);
+    std::stable_sort(oracle.begin(), oracle.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::vector<std::uint32_t> l0, l1;
+    for (auto it = oracle.rbegin(); it != oracle.rend(); ++it)
+      if (it->first < 0.0) l0.push_back(knn[it->second]);
+    for (const auto& [angle, j] : oracle)
+      if (angle >= 0.0) l1.push_back(knn[j]);
+    ASSERT_GT(l1.size(), cluster);
+    EXPECT_EQ(list(fit, 0), l0) << "trial " << trial;
+    EXPECT_EQ(list(fit, 1), l1) << "trial " << trial;
+  }
+}
+
 // Condition 3 on an exact circle equals the angular form 2a + b < 2pi and a + 2b < 2pi
 // (ALGORITHM.md §4.3), with a, b the angular extents of the two sides.
 TEST(FitState, ConditionThreeMatchesItsAngularForm) {
