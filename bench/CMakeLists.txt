@@ -26,6 +26,20 @@ if(FITCONNECT_BUILD_TESTS)
     PASS_REGULAR_EXPRESSION "\\| spiral-outliers \\| 1000 \\| 1010 \\|")
 endif()
 
+# output_hash: a fingerprint of every output per input (shared data files and the bench cases),
+# for checking that a change leaves the results bit-identical (public API only, see compare.sh
+# --outputs).
+add_executable(output_hash output_hash.cpp)
+target_compile_definitions(output_hash PRIVATE FITCONNECT_DATA_DIR="${FITCONNECT_DATA_DIR}")
+target_link_libraries(output_hash PRIVATE fitconnect fitconnect_warnings)
+
+if(FITCONNECT_BUILD_TESTS)
+  # Smoke test: it runs and prints a line per bench case and the combined hash.
+  add_test(NAME bench_output_hash_smoke COMMAND output_hash --no-files --n 500)
+  set_tests_properties(bench_output_hash_smoke PROPERTIES TIMEOUT 120
+    PASS_REGULAR_EXPRESSION "spiral-outliers 500 .* hash [0-9a-f]+\nall [0-9a-f]+")
+endif()
+
 # paper_tables: the paper's Table 1, Table 2 and a Fig. 14/15-style ε sweep on the shared data,
 # REF's figures beside ours, as Markdown (docs/toolkit.md). Run by hand, not by ctest.
 add_executable(paper_tables paper_tables.cpp)

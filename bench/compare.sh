@@ -12,6 +12,10 @@
 # revisions before the tiled schedule accept only reference). E.g. the two schedules of one build:
 #   bench/compare.sh HEAD HEAD --schedule-a reference
 # Builds are cached by commit in build/compare/<sha>/; delete that folder to rebuild.
+#   bench/compare.sh REV_A REV_B --outputs [--n N] [--threads T]
+# instead runs this checkout's bench/output_hash.cpp, compiled against each revision, on the
+# shared data files and the three cases at N (default 10^5), and prints the lines that differ:
+# exit 0 when every output, per-sample record and loop counter is the same, 1 when not.
 set -euo pipefail
 if (($# < 2)); then
   sed -n '2,5p' "$0" | sed 's/^# \{0,1\}//'
@@ -32,7 +36,7 @@ build_rev() {
   sha=$(git -C "$ROOT" rev-parse --verify "$1^{commit}") || { echo "compare: no revision '$1'" >&2; exit 2; }
   sha=${sha:0:12}
   dir="$OUT/$sha"
-  if [[ ! -x "$dir/scaling" ]]; then
+  if [[ ! -x "$dir/scaling" || ! -x "$dir/output_hash" ]]; then
     echo "compare: building $1 ($sha) in $dir" >&2
     rm -rf "$dir/src"
     git -C "$ROOT" worktree prune
@@ -48,6 +52,10 @@ build_rev() {
       "$ROOT/bench/scaling.cpp" "$dir/build/libfitconnect.a" -pthread \
       || { echo "compare: compiling bench/scaling.cpp against $1 failed" >&2; exit 1; }
     mv "$dir/scaling.tmp" "$dir/scaling"
+    "$CXX" -std=c++20 -O3 -DNDEBUG -I"$dir/src/include" "-DFITCONNECT_DATA_DIR=\"$ROOT/../shared/data\"" \
+      -o "$dir/output_hash.tmp" "$ROOT/bench/output_hash.cpp" "$dir/build/libfitconnect.a" -pthread \
+      || { echo "compare: compiling bench/output_hash.cpp against $1 failed" >&2; exit 1; }
+    mv "$dir/output_hash.tmp" "$dir/output_hash"
     # The source worktree is only needed for the build: remove it, keep the binary.
     git -C "$ROOT" worktree remove --force "$dir/src"
   fi
@@ -56,6 +64,28 @@ build_rev() {
 
 BIN_A=$(build_rev "$REV_A")
 BIN_B=$(build_rev "$REV_B")
+
+# --outputs: the same results? (one run each; the fingerprints, not the times)
+if [[ " $* " == *" --outputs "* ]]; then
+  HASH_ARGS=()
+  while (($#)); do
+    case $1 in
+      --outputs) shift ;;
+      --n | --threads) HASH_ARGS+=("$1" "${2:?compare: $1 needs a value}"); shift 2 ;;
+      *) echo "compare: --outputs takes only --n and --threads, not '$1'" >&2; exit 2 ;;
+    esac
+  done
+  OUT_A=$("$(dirname "$BIN_A")/output_hash" "${HASH_ARGS[@]}") || { echo "compare: output_hash failed on $REV_A" >&2; exit 1; }
+  OUT_B=$("$(dirname "$BIN_B")/output_hash" "${HASH_ARGS[@]}") || { echo "compare: output_hash failed on $REV_B" >&2; exit 1; }
+  if [[ "$OUT_A" == "$OUT_B" ]]; then
+    echo "$OUT_B"
+    echo "compare: $REV_A and $REV_B give identical outputs on all $(grep -cvE '^(#|all )' <<<"$OUT_B") inputs"
+    exit 0
+  fi
+  echo "compare: outputs differ (< $REV_A, > $REV_B):"
+  diff <(echo "$OUT_A") <(echo "$OUT_B") || true
+  exit 1
+fi
 exec python3 - "$REV_A" "$BIN_A" "$REV_B" "$BIN_B" "$@" <<'EOF'
 import json, math, subprocess, sys
 

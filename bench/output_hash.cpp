@@ -1,0 +1,179 @@
+// bench/output_hash: a fingerprint of everything reconstruct() returns, per input, so that a
+// change meant to be output-identical (most speed work, docs/performance.md) can be checked:
+// run it on two builds and compare, or let `bench/compare.sh A B --outputs` do both.
+//
+// Inputs: every .txt file of the shared data's paper/ and synthetic/ folders (paper files read
+// with y flipped, as REF reads them; skipped with a note when the folder is absent), then the
+// three bench cases of bench/scaling at one size. Per input it prints the counts and a 64-bit
+// FNV-1a hash of the curves (closedness, vertex indices, positions), of every sample's record
+// (class, curve, position, fit, normal, noise) and of the loop counters (passes, visits, fits,
+// operations); the last line hashes all of them.
+//
+// Uses the public API only (fitconnect.h, io.h) so bench/compare.sh can compile this same file
+// against older revisions of the library.
+#include <algorithm>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "bench_inputs.h"
+#include "fitconnect/fitconnect.h"
+#include "fitconnect/io.h"
+
+namespace {
+
+using namespace fitconnect;
+namespace fs = std::filesystem;
+
+constexpr const char* kUsage =
+    "usage: output_hash [--data DIR] [--n N] [--threads T] [--no-files] [--no-cases]\n"
+    "  --data DIR   the shared data folder (default: the one CMake was given, else ../shared/data)\n"
+    "  --n N        size of the three bench cases (default 100000; seed 1)\n"
+    "  --threads T  Options::threads (default 1; the result must not depend on it)\n"
+    "  --no-files   skip the shared data files;  --no-cases  skip the bench cases\n";
+
+struct Fnv {
+  std::uint64_t h = 1469598103934665603ull;
+  void bytes(const void* p, std::size_t n) {
+    const auto* c = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ c[i]) * 1099511628211ull;
+  }
+  template <class T>
+  void add(const T& v) {
+    bytes(&v, sizeof v);
+  }
+  void add(Point p) {
+    add(p.x);
+    add(p.y);
+  }
+};
+
+std::uint64_t fingerprint(const Result& r) {
+  Fnv f;
+  f.add(r.curves.size());
+  for (const Curve& c : r.curves) {
+    f.add(c.closed);
+    f.add(c.indices.size());
+    for (std::uint32_t i : c.indices) f.add(i);
+    for (Point p : c.points) f.add(p);
+  }
+  for (const Sample& s : r.samples) {
+    f.add(static_cast<int>(s.kind));
+    f.add(s.curve);
+    f.add(s.duplicate_of);
+    f.add(s.position);
+    f.add(s.has_fit);
+    f.add(s.fit_is_line);
+    f.add(s.fit_center);
+    f.add(s.fit_radius);
+    f.add(s.normal);
+    f.add(s.noise);
+    f.add(s.rms_residual);
+  }
+  f.add(r.stats.passes);
+  f.add(r.stats.visits);
+  f.add(r.stats.fits);
+  f.add(r.stats.operations);
+  return f.h;
+}
+
+std::uint64_t report(const std::string& name, const std::vector<Point>& points, unsigned threads) {
+  Options options;
+  options.threads = threads;
+  const Result r = reconstruct(points, options);
+  std::size_t vertices = 0, closed = 0;
+  for (const Curve& c : r.curves) {
+    vertices += c.indices.size();
+    closed += c.closed ? 1 : 0;
+  }
+  const std::uint64_t h = fingerprint(r);
+  std::printf("%-40s points %8zu curves %4zu (%zu closed) vertices %8zu passes %6llu visits %8llu "
+              "fits %8llu operations %10llu hash %016llx\n",
+              name.c_str(), points.size(), r.curves.size(), closed, vertices,
+              static_cast<unsigned long long>(r.stats.passes),
+              static_cast<unsigned long long>(r.stats.visits),
+              static_cast<unsigned long long>(r.stats.fits),
+              static_cast<unsigned long long>(r.stats.operations),
+              static_cast<unsigned long long>(h));
+  std::fflush(stdout);
+  return h;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+#ifdef FITCONNECT_DATA_DIR
+  fs::path data = FITCONNECT_DATA_DIR;
+#else
+  fs::path data = "../shared/data";
+#endif
+  std::size_t n = 100000;
+  unsigned threads = 1;
+  bool files = true, cases = true;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::cerr << "output_hash: " << a << " needs a value\n" << kUsage;
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    try {
+      if (a == "--data") data = value();
+      else if (a == "--n") n = std::stoul(value());
+      else if (a == "--threads") threads = static_cast<unsigned>(std::stoul(value()));
+      else if (a == "--no-files") files = false;
+      else if (a == "--no-cases") cases = false;
+      else if (a == "-h" || a == "--help") {
+        std::cout << kUsage;
+        return 0;
+      } else {
+        std::cerr << "output_hash: unknown argument '" << a << "'\n" << kUsage;
+        return 2;
+      }
+    } catch (const std::exception&) {
+      std::cerr << "output_hash: " << a << " needs a number\n" << kUsage;
+      return 2;
+    }
+  }
+  if (n < 3) {
+    std::cerr << "output_hash: --n must be at least 3\n";
+    return 2;
+  }
+  Fnv all;
+  try {
+    if (files) {
+      bool any = false;
+      for (const char* folder : {"paper", "synthetic"}) {
+        const fs::path dir = data / folder;
+        if (!fs::is_directory(dir)) continue;
+        std::vector<fs::path> paths;
+        for (const auto& e : fs::directory_iterator(dir))
+          if (e.path().extension() == ".txt") paths.push_back(e.path());
+        std::sort(paths.begin(), paths.end());
+        for (const fs::path& p : paths) {
+          std::vector<Point> points = read_points(p);
+          if (std::string(folder) == "paper")  // REF's frame (data README)
+            for (Point& q : points) q.y = -q.y;
+          all.add(report(std::string(folder) + "/" + p.filename().string(), points, threads));
+          any = true;
+        }
+      }
+      if (!any) std::printf("# no shared data under %s: files skipped\n", data.string().c_str());
+    }
+    if (cases)
+      for (const std::string& c : bench::case_names())
+        all.add(report(c + " " + std::to_string(n), bench::make_case(c, n, 1), threads));
+  } catch (const std::exception& e) {
+    std::cerr << "output_hash: " << e.what() << "\n";
+    return 1;
+  }
+  std::printf("all %016llx\n", static_cast<unsigned long long>(all.h));
+  return 0;
+}
