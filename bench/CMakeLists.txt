@@ -40,6 +40,12 @@ if(FITCONNECT_BUILD_TESTS)
     PASS_REGULAR_EXPRESSION "spiral-outliers 500 .* hash [0-9a-f]+\nall [0-9a-f]+")
 endif()
 
+# file_times: warm best-of-R time per shared data file (public API only, see compare.sh --files).
+# Run by hand, not by ctest (it needs the shared data and times things).
+add_executable(file_times file_times.cpp)
+target_compile_definitions(file_times PRIVATE FITCONNECT_DATA_DIR="${FITCONNECT_DATA_DIR}")
+target_link_libraries(file_times PRIVATE fitconnect fitconnect_warnings)
+
 # paper_tables: the paper's Table 1, Table 2 and a Fig. 14/15-style ε sweep on the shared data,
 # REF's figures beside ours, as Markdown (docs/toolkit.md). Run by hand, not by ctest.
 add_executable(paper_tables paper_tables.cpp)

@@ -16,6 +16,10 @@
 # instead runs this checkout's bench/output_hash.cpp, compiled against each revision, on the
 # shared data files and the three cases at N (default 10^5), and prints the lines that differ:
 # exit 0 when every output, per-sample record and loop counter is the same, 1 when not.
+#   bench/compare.sh REV_A REV_B --files [--rounds N] [--reps R] [--threads T] [--only LIST]
+# times the shared data files warm instead (bench/file_times.cpp: best of R runs per file in one
+# process, default 10), N rounds (default 5) with the two builds alternating and their order
+# swapped every round; prints each side's best and B/A per file and the geometric mean.
 set -euo pipefail
 if (($# < 2)); then
   sed -n '2,5p' "$0" | sed 's/^# \{0,1\}//'
@@ -36,7 +40,7 @@ build_rev() {
   sha=$(git -C "$ROOT" rev-parse --verify "$1^{commit}") || { echo "compare: no revision '$1'" >&2; exit 2; }
   sha=${sha:0:12}
   dir="$OUT/$sha"
-  if [[ ! -x "$dir/scaling" || ! -x "$dir/output_hash" ]]; then
+  if [[ ! -x "$dir/scaling" || ! -x "$dir/output_hash" || ! -x "$dir/file_times" ]]; then
     echo "compare: building $1 ($sha) in $dir" >&2
     rm -rf "$dir/src"
     git -C "$ROOT" worktree prune
@@ -56,6 +60,10 @@ build_rev() {
       -o "$dir/output_hash.tmp" "$ROOT/bench/output_hash.cpp" "$dir/build/libfitconnect.a" -pthread \
       || { echo "compare: compiling bench/output_hash.cpp against $1 failed" >&2; exit 1; }
     mv "$dir/output_hash.tmp" "$dir/output_hash"
+    "$CXX" -std=c++20 -O3 -DNDEBUG -I"$dir/src/include" "-DFITCONNECT_DATA_DIR=\"$ROOT/../shared/data\"" \
+      -o "$dir/file_times.tmp" "$ROOT/bench/file_times.cpp" "$dir/build/libfitconnect.a" -pthread \
+      || { echo "compare: compiling bench/file_times.cpp against $1 failed" >&2; exit 1; }
+    mv "$dir/file_times.tmp" "$dir/file_times"
     # The source worktree is only needed for the build: remove it, keep the binary.
     git -C "$ROOT" worktree remove --force "$dir/src"
   fi
@@ -64,6 +72,46 @@ build_rev() {
 
 BIN_A=$(build_rev "$REV_A")
 BIN_B=$(build_rev "$REV_B")
+
+# --files: warm times of the shared data files, the two builds alternating.
+if [[ " $* " == *" --files "* ]]; then
+  ROUNDS=5
+  TIME_ARGS=()
+  while (($#)); do
+    case $1 in
+      --files) shift ;;
+      --rounds) ROUNDS=${2:?compare: --rounds needs a value}; shift 2 ;;
+      --reps | --threads | --only) TIME_ARGS+=("$1" "${2:?compare: $1 needs a value}"); shift 2 ;;
+      *) echo "compare: --files takes only --rounds, --reps, --threads and --only, not '$1'" >&2; exit 2 ;;
+    esac
+  done
+  exec python3 - "$REV_A" "$(dirname "$BIN_A")/file_times" "$REV_B" "$(dirname "$BIN_B")/file_times" \
+    "$ROUNDS" "${TIME_ARGS[@]}" <<'PY'
+import math, subprocess, sys
+rev_a, bin_a, rev_b, bin_b, rounds, *args = sys.argv[1:]
+best = {"a": {}, "b": {}}
+order = []
+for r in range(int(rounds)):
+    for side, binary in ([("a", bin_a), ("b", bin_b)] if r % 2 == 0 else [("b", bin_b), ("a", bin_a)]):
+        print(f"compare: round {r + 1} of {rounds}, {side.upper()} ...", file=sys.stderr, flush=True)
+        out = subprocess.run([binary] + args, capture_output=True, text=True)
+        if out.returncode != 0:
+            sys.exit(f"compare: {binary} exited {out.returncode}: {out.stderr.strip()}")
+        for line in out.stdout.splitlines():
+            name, seconds = line.split()
+            if name not in order: order.append(name)
+            best[side][name] = min(best[side].get(name, math.inf), float(seconds))
+print(f"A = {rev_a}, B = {rev_b}; warm, best of {rounds} rounds (each the best of its runs); flags: {' '.join(args) or 'none'}\n")
+print("| file | A (ms) | B (ms) | B/A |")
+print("|---|---:|---:|---:|")
+logs = []
+for name in order:
+    a, b = best["a"][name], best["b"][name]
+    logs.append(math.log(b / a))
+    print(f"| {name} | {a * 1e3:.4g} | {b * 1e3:.4g} | {b / a:.3f} |")
+print(f"\ngeometric mean of B/A over {len(logs)} files: {math.exp(sum(logs) / len(logs)):.3f}")
+PY
+fi
 
 # --outputs: the same results? (one run each; the fingerprints, not the times)
 if [[ " $* " == *" --outputs "* ]]; then
