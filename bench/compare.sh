@@ -22,7 +22,7 @@
 # swapped every round; prints each side's best and B/A per file and the geometric mean.
 set -euo pipefail
 if (($# < 2)); then
-  sed -n '2,5p' "$0" | sed 's/^# \{0,1\}//'
+  { sed -n '2,5p' "$0"; grep '^#   bench/compare.sh REV_A REV_B --' "$0"; } | sed 's/^# \{0,1\}//'
   exit 2
 fi
 REV_A=$1
