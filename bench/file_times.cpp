@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "fitconnect/fitconnect.h"
-#include "fitconnect/io.h"
+#include "shared_data.h"
 
 namespace {
 
@@ -36,23 +36,13 @@ constexpr const char* kUsage =
 }  // namespace
 
 int main(int argc, char** argv) {
-#ifdef FITCONNECT_DATA_DIR
-  fs::path data = FITCONNECT_DATA_DIR;
-#else
-  fs::path data = "../shared/data";
-#endif
+  fs::path data = bench::default_data_dir();
   int reps = 10;
   unsigned threads = 0;
   std::set<std::string> only;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::cerr << "file_times: " << a << " needs a value\n" << kUsage;
-        std::exit(2);
-      }
-      return argv[++i];
-    };
+    auto value = [&] { return bench::option_value(argc, argv, i, "file_times", kUsage); };
     try {
       if (a == "--data") data = value();
       else if (a == "--reps") reps = std::max(1, std::stoi(value()));
@@ -75,32 +65,22 @@ int main(int argc, char** argv) {
   }
   std::size_t timed = 0;
   try {
-    for (const char* folder : {"paper", "synthetic"}) {
-      const fs::path dir = data / folder;
-      if (!fs::is_directory(dir)) continue;
-      std::vector<fs::path> paths;
-      for (const auto& e : fs::directory_iterator(dir))
-        if (e.path().extension() == ".txt" && (only.empty() || only.count(e.path().stem().string())))
-          paths.push_back(e.path());
-      std::sort(paths.begin(), paths.end());
-      for (const fs::path& p : paths) {
-        std::vector<Point> points = read_points(p);
-        if (std::string(folder) == "paper")  // REF's frame (data README)
-          for (Point& q : points) q.y = -q.y;
-        Options options;
-        options.threads = threads;
-        double best = 1e300;
-        for (int r = 0; r < reps; ++r) {
-          const auto start = std::chrono::steady_clock::now();
-          const Result result = reconstruct(points, options);
-          const std::chrono::duration<double> took = std::chrono::steady_clock::now() - start;
-          best = std::min(best, took.count());
-          if (result.samples.size() != points.size()) throw std::runtime_error("lost samples");
-        }
-        std::printf("%s %.9f\n", p.stem().string().c_str(), best);
-        std::fflush(stdout);
-        ++timed;
+    for (const bench::DataFile& file : bench::shared_data_files(data)) {
+      if (!only.empty() && !only.count(file.stem())) continue;
+      const std::vector<Point> points = bench::read_in_ref_frame(file);
+      Options options;
+      options.threads = threads;
+      double best = 1e300;
+      for (int r = 0; r < reps; ++r) {
+        const auto start = std::chrono::steady_clock::now();
+        const Result result = reconstruct(points, options);
+        const std::chrono::duration<double> took = std::chrono::steady_clock::now() - start;
+        best = std::min(best, took.count());
+        if (result.samples.size() != points.size()) throw std::runtime_error("lost samples");
       }
+      std::printf("%s %.9f\n", file.stem().c_str(), best);
+      std::fflush(stdout);
+      ++timed;
     }
   } catch (const std::exception& e) {
     std::cerr << "file_times: " << e.what() << "\n";

@@ -11,7 +11,6 @@
 //
 // Uses the public API only (fitconnect.h, io.h) so bench/compare.sh can compile this same file
 // against older revisions of the library.
-#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -23,7 +22,7 @@
 
 #include "bench_inputs.h"
 #include "fitconnect/fitconnect.h"
-#include "fitconnect/io.h"
+#include "shared_data.h"
 
 namespace {
 
@@ -107,23 +106,13 @@ std::uint64_t report(const std::string& name, const std::vector<Point>& points, 
 }  // namespace
 
 int main(int argc, char** argv) {
-#ifdef FITCONNECT_DATA_DIR
-  fs::path data = FITCONNECT_DATA_DIR;
-#else
-  fs::path data = "../shared/data";
-#endif
+  fs::path data = bench::default_data_dir();
   std::size_t n = 100000;
   unsigned threads = 1;
   bool files = true, cases = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::cerr << "output_hash: " << a << " needs a value\n" << kUsage;
-        std::exit(2);
-      }
-      return argv[++i];
-    };
+    auto value = [&] { return bench::option_value(argc, argv, i, "output_hash", kUsage); };
     try {
       if (a == "--data") data = value();
       else if (a == "--n") n = std::stoul(value());
@@ -149,23 +138,11 @@ int main(int argc, char** argv) {
   Fnv all;
   try {
     if (files) {
-      bool any = false;
-      for (const char* folder : {"paper", "synthetic"}) {
-        const fs::path dir = data / folder;
-        if (!fs::is_directory(dir)) continue;
-        std::vector<fs::path> paths;
-        for (const auto& e : fs::directory_iterator(dir))
-          if (e.path().extension() == ".txt") paths.push_back(e.path());
-        std::sort(paths.begin(), paths.end());
-        for (const fs::path& p : paths) {
-          std::vector<Point> points = read_points(p);
-          if (std::string(folder) == "paper")  // REF's frame (data README)
-            for (Point& q : points) q.y = -q.y;
-          all.add(report(std::string(folder) + "/" + p.filename().string(), points, threads));
-          any = true;
-        }
-      }
-      if (!any) std::printf("# no shared data under %s: files skipped\n", data.string().c_str());
+      const std::vector<bench::DataFile> found = bench::shared_data_files(data);
+      for (const bench::DataFile& f : found)
+        all.add(report(f.folder + "/" + f.path.filename().string(), bench::read_in_ref_frame(f),
+                       threads));
+      if (found.empty()) std::printf("# no shared data under %s: files skipped\n", data.string().c_str());
     }
     if (cases)
       for (const std::string& c : bench::case_names())
