@@ -9,6 +9,26 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# Floating-point expressions are never contracted into fused multiply-adds: a fused a*b+c rounds
+# once where the source rounds twice, so results would depend on the instruction set compiled for.
+# With it, a build for this machine's CPU (FITCONNECT_NATIVE) gives the same outputs, bit for bit,
+# as the portable one (docs/performance.md, fourteenth round).
+add_compile_options(-ffp-contract=off)
+# Off by default: the binaries then run on any x86-64. scripts/setup.sh turns it on, as it builds
+# for the machine it runs on (about 5 % faster on this VM's AVX-512 CPU). Applies to every target,
+# so all translation units agree on the vector width Eigen is compiled for.
+option(FITCONNECT_NATIVE "Compile for the building machine's CPU (-march=native); results unchanged" OFF)
+if(FITCONNECT_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native FITCONNECT_HAS_MARCH_NATIVE)
+  if(FITCONNECT_HAS_MARCH_NATIVE)
+    add_compile_options(-march=native)
+  else()
+    message(WARNING "fitconnect: FITCONNECT_NATIVE is on, but ${CMAKE_CXX_COMPILER} does not "
+                    "accept -march=native; building for the default target")
+  endif()
+endif()
+
 option(FITCONNECT_BUILD_TESTS "Build the tests" ON)
 option(FITCONNECT_BUILD_CLI "Build the fitconnect command-line tool" ON)
 option(FITCONNECT_BUILD_BENCH "Build the benchmarks" ON)

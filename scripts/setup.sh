@@ -5,6 +5,9 @@
 #   SKIP_APT=1 scripts/setup.sh build only
 #   PYTHON=/path/to/python3 scripts/setup.sh   build the Python module for another interpreter
 #                                             (default: Debian's /usr/bin/python3, which has NumPy)
+#   NATIVE=0 scripts/setup.sh   binaries for any x86-64 CPU; by default they are compiled for this
+#                               machine's (-march=native, FITCONNECT_NATIVE: ~5 % faster, the same
+#                               results bit for bit) and may not start on an older CPU
 # clang and libclang-rt-14-dev are for the libFuzzer harnesses (scripts/fuzz.sh); the sanitizer
 # build (scripts/sanitize.sh) uses gcc's ASan/UBSan runtimes.
 set -euo pipefail
@@ -37,6 +40,8 @@ fi
 
 JOBS=${JOBS:-$(nproc)}
 PYTHON=${PYTHON:-/usr/bin/python3}
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release "-DPython3_EXECUTABLE=$PYTHON"
+NATIVE=${NATIVE:-1}
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release "-DPython3_EXECUTABLE=$PYTHON" \
+  "-DFITCONNECT_NATIVE=$([[ "$NATIVE" == 0 ]] && echo OFF || echo ON)"
 cmake --build build -j "$JOBS"
 echo "setup: built build/fitconnect"
