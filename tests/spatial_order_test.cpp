@@ -86,6 +86,55 @@ TEST(SpatialOrder, IsAPermutationThatKeepsNearPointsNear) {
   EXPECT_LT(consecutive, 0.05 * input_order);
 }
 
+/// The Morton code make_spatial_order() gives p in the box [x0, x1] x [y0, y1], written
+/// independently: the two 32-bit cell numbers interleaved bit by bit, y's bits the odd ones.
+std::uint64_t morton_code(Point p, double x0, double x1, double y0, double y1) {
+  const double extent = std::max(0.5 * x1 - 0.5 * x0, 0.5 * y1 - 0.5 * y0);
+  const double to_cell = extent > 0.0 ? 2147483647.0 / extent : 0.0;
+  auto cell = [&](double v, double lo) {
+    return static_cast<std::uint32_t>(std::clamp((0.5 * v - 0.5 * lo) * to_cell, 0.0, 4294967295.0));
+  };
+  const std::uint32_t cx = cell(p.x, x0), cy = cell(p.y, y0);
+  std::uint64_t code = 0;
+  for (int b = 0; b < 32; ++b)
+    code |= (std::uint64_t{(cx >> b) & 1u} << (2 * b)) | (std::uint64_t{(cy >> b) & 1u} << (2 * b + 1));
+  return code;
+}
+
+TEST(SpatialOrder, LargeInputsAreSortedByCodeWithTiesInIndexOrder) {
+  // Past 65,536 samples the codes are radix-sorted: the order must be std::sort's of the
+  // (code, index) pairs. A fifth of the samples repeat an earlier one (equal codes), some are
+  // only a few cells apart (codes that differ in their lowest digits), and the box's corners.
+  for (const std::size_t n : {65'535u, 65'536u, 150'000u}) {
+    std::mt19937_64 rng(n);
+    std::uniform_real_distribution<double> u(-3.0, 5.0), u01(0.0, 1.0);
+    std::vector<Point> pts(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i > 10 && i % 5 == 0) pts[i] = pts[rng() % i];
+      else if (i > 10 && i % 7 == 0)  // a few finest cells (about 2e-9 here) away
+        pts[i] = {pts[i - 1].x + 5e-8 * u01(rng), pts[i - 1].y - 5e-8 * u01(rng)};
+      else pts[i] = {u(rng), u(rng)};
+    }
+    pts[3] = {-3.0, -3.0};
+    pts[4] = {5.0, 5.0};
+    const SpatialOrder order = make_spatial_order(pts);
+    double x0 = 9, x1 = -9, y0 = 9, y1 = -9;
+    for (const Point& p : pts)
+      x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> expected(n);
+    for (std::uint32_t i = 0; i < n; ++i) expected[i] = {morton_code(pts[i], x0, x1, y0, y1), i};
+    std::sort(expected.begin(), expected.end());
+    ASSERT_EQ(order.size(), n);
+    std::size_t ties = 0;
+    for (std::uint32_t j = 0; j < n; ++j) {
+      ASSERT_EQ(order.rank[j], expected[j].second) << "n " << n << ", position " << j;
+      ASSERT_EQ(order.unrank[order.rank[j]], j);
+      ties += j > 0 && expected[j].first == expected[j - 1].first;
+    }
+    EXPECT_GT(ties, n / 10) << "the input should hold many equal codes";
+  }
+}
+
 TEST(SpatialOrder, DegenerateInputs) {
   EXPECT_EQ(make_spatial_order(std::vector<Point>{}).size(), 0u);
   const auto same = make_spatial_order(std::vector<Point>(4, Point{2, 2}));  // one cell: by index

@@ -1,6 +1,7 @@
 #include "core/spatial_order.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <utility>
@@ -60,6 +61,34 @@ std::vector<std::uint32_t> merge_cells(const std::vector<std::uint32_t>& cell_st
   return tile_start;
 }
 
+/// Sorts (code, index) pairs that are in index order, as std::sort would (the pairs are distinct,
+/// so there is one sorted order): from kRadixFrom pairs an LSD radix sort by the code, 8 bits a
+/// pass, which is stable and so keeps equal codes in index order; digits that all codes share are
+/// skipped. At 10^6 samples 77 -> 37 ms; below 2^16, std::sort, as the second buffer's fresh pages
+/// cost more than the sort saves (docs/performance.md, third and fourteenth rounds).
+void sort_by_code(std::vector<KeyedPoint>& keyed) {
+  constexpr std::size_t kRadixFrom = std::size_t{1} << 16;
+  const std::size_t n = keyed.size();
+  if (n < kRadixFrom) {
+    std::sort(keyed.begin(), keyed.end());
+    return;
+  }
+  constexpr int kDigits = 8;
+  std::vector<std::array<std::uint32_t, 256>> count(kDigits);
+  for (auto& c : count) c.fill(0);
+  for (const KeyedPoint& k : keyed)
+    for (int d = 0; d < kDigits; ++d) ++count[d][(k.first >> (8 * d)) & 0xff];
+  std::vector<KeyedPoint> other = large_vector<KeyedPoint>(n);
+  for (int d = 0; d < kDigits; ++d) {
+    auto& c = count[d];
+    if (c[(keyed[0].first >> (8 * d)) & 0xff] == n) continue;  // every code has this digit
+    std::uint32_t sum = 0;
+    for (std::uint32_t& x : c) sum += std::exchange(x, sum);
+    for (const KeyedPoint& k : keyed) other[c[(k.first >> (8 * d)) & 0xff]++] = k;
+    keyed.swap(other);
+  }
+}
+
 }  // namespace
 
 SpatialOrder make_spatial_order(std::span<const Point> points, std::size_t tile_size) {
@@ -80,7 +109,7 @@ SpatialOrder make_spatial_order(std::span<const Point> points, std::size_t tile_
     const std::uint32_t cx = cell(points[i].x, box.x0), cy = cell(points[i].y, box.y0);
     keyed[i] = {spread_bits(cx) | (spread_bits(cy) << 1), i};
   }
-  std::sort(keyed.begin(), keyed.end());
+  sort_by_code(keyed);
   for (std::uint32_t j = 0; j < n; ++j) {
     order.rank[j] = keyed[j].second;
     order.unrank[keyed[j].second] = j;
@@ -97,11 +126,18 @@ void make_tiled_visit_order(const SpatialOrder& order, std::vector<std::uint32_t
   const std::size_t n = order.size();
   unkey = large_vector<std::uint32_t>(n);
   key = large_vector<std::uint32_t>(n);
-  for (std::size_t t = 0; t < order.tile_start.size(); ++t) {
-    const std::uint32_t lo = order.tile_start[t], hi = order.tile_end(t);
-    const auto first = unkey.begin() + lo, last = unkey.begin() + hi;
-    std::iota(first, last, lo);
-    std::sort(first, last, [&](std::uint32_t a, std::uint32_t b) { return order.rank[a] < order.rank[b]; });
+  if (n == 0) return;
+  // Each tile's internal indices by work-set index: the work set's order dealt out to the tiles,
+  // one cursor per tile (a counting sort by tile, so each tile comes out in ascending rank, as a
+  // sort of each tile by rank would have it, in O(n) instead of O(n log n): 48 -> 3 ms at 10^6).
+  std::vector<std::uint32_t> tile_of = large_vector<std::uint32_t>(n);
+  for (std::size_t t = 0; t < order.tile_start.size(); ++t)
+    std::fill(tile_of.begin() + order.tile_start[t], tile_of.begin() + order.tile_end(t),
+              static_cast<std::uint32_t>(t));
+  std::vector<std::uint32_t> cursor(order.tile_start);
+  for (std::uint32_t u = 0; u < n; ++u) {
+    const std::uint32_t i = order.unrank[u];
+    unkey[cursor[tile_of[i]]++] = i;
   }
   for (std::uint32_t k = 0; k < n; ++k) key[unkey[k]] = k;
 }
