@@ -32,6 +32,27 @@ Links make_links(std::size_t n, const std::vector<std::pair<std::uint32_t, std::
   return links;
 }
 
+/// Paths and cycles of 2-9 vertices over scrambled labels of n samples, some samples left out,
+/// and how many components there are.
+std::pair<Links, std::size_t> random_paths_and_cycles(std::uint32_t n, std::mt19937_64& rng) {
+  std::vector<std::uint32_t> label(n);
+  for (std::uint32_t i = 0; i < n; ++i) label[i] = i;
+  std::shuffle(label.begin(), label.end(), rng);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
+  std::uint32_t at = 0;
+  std::size_t components = 0;
+  while (at + 3 <= n) {
+    const std::uint32_t len = 2 + static_cast<std::uint32_t>(rng() % 8);
+    if (at + len > n) break;
+    const bool cycle = len >= 3 && rng() % 2 == 0;
+    for (std::uint32_t j = 0; j + 1 < len; ++j) edges.emplace_back(label[at + j], label[at + j + 1]);
+    if (cycle) edges.emplace_back(label[at + len - 1], label[at]);
+    at += len + static_cast<std::uint32_t>(rng() % 2);  // sometimes leave an isolated vertex
+    ++components;
+  }
+  return {make_links(n, edges), components};
+}
+
 TEST(ExtractChains, EmptyAndIsolated) {
   EXPECT_TRUE(extract_chains({}).empty());
   EXPECT_TRUE(extract_chains(Links(5, {kNone, kNone})).empty());
@@ -100,22 +121,7 @@ TEST(ExtractChains, RandomPermutedCyclesAndPaths) {
   std::mt19937_64 rng(17);
   for (int round = 0; round < 50; ++round) {
     const std::uint32_t n = 60;
-    std::vector<std::uint32_t> label(n);
-    for (std::uint32_t i = 0; i < n; ++i) label[i] = i;
-    std::shuffle(label.begin(), label.end(), rng);
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
-    std::uint32_t at = 0;
-    std::size_t expect_components = 0;
-    while (at + 3 <= n) {
-      const std::uint32_t len = 2 + static_cast<std::uint32_t>(rng() % 8);
-      if (at + len > n) break;
-      const bool cycle = len >= 3 && rng() % 2 == 0;
-      for (std::uint32_t j = 0; j + 1 < len; ++j) edges.emplace_back(label[at + j], label[at + j + 1]);
-      if (cycle) edges.emplace_back(label[at + len - 1], label[at]);
-      at += len + static_cast<std::uint32_t>(rng() % 2);  // sometimes leave an isolated vertex
-      ++expect_components;
-    }
-    const Links links = make_links(n, edges);
+    const auto [links, expect_components] = random_paths_and_cycles(n, rng);
     const auto chains = extract_chains(links);
     ASSERT_EQ(chains.size(), expect_components);
     std::vector<int> seen(n, 0);
@@ -141,6 +147,44 @@ TEST(ExtractChains, RandomPermutedCyclesAndPaths) {
       }
     }
     for (std::uint32_t i = 0; i < n; ++i) EXPECT_EQ(seen[i], degree(links, i) > 0 ? 1 : 0);
+  }
+}
+
+TEST(ExtractChains, OverARenumberingGivesTheChainsOfTheSampleIndices) {
+  // reconstruct() keeps the links in its spatial numbering and asks for the chains over the
+  // sample indices: they must be those of the links renumbered back (the oracle), including
+  // where an end or a cycle's start is decided by index, and its errors must name sample indices.
+  std::mt19937_64 rng(23);
+  for (int round = 0; round < 40; ++round) {
+    const std::uint32_t n = 80;
+    const Links by_sample = random_paths_and_cycles(n, rng).first;
+    // rank: renumbered index -> sample index; unrank its inverse.
+    std::vector<std::uint32_t> rank(n), unrank(n);
+    for (std::uint32_t i = 0; i < n; ++i) rank[i] = i;
+    std::shuffle(rank.begin(), rank.end(), rng);
+    for (std::uint32_t i = 0; i < n; ++i) unrank[rank[i]] = i;
+    Links renumbered(n, {kNone, kNone});
+    for (std::uint32_t u = 0; u < n; ++u)
+      for (int s = 0; s < 2; ++s)
+        renumbered[unrank[u]][s] = by_sample[u][s] == kNone ? kNone : unrank[by_sample[u][s]];
+    const auto expected = extract_chains(by_sample);
+    const auto chains = extract_chains(renumbered, rank, unrank);
+    ASSERT_EQ(chains.size(), expected.size()) << "round " << round;
+    for (std::size_t c = 0; c < chains.size(); ++c) {
+      EXPECT_EQ(chains[c].closed, expected[c].closed) << "round " << round << " chain " << c;
+      EXPECT_EQ(chains[c].vertices, expected[c].vertices) << "round " << round << " chain " << c;
+    }
+  }
+  // A one-sided link is reported under the sample's own index.
+  Links links(3, {kNone, kNone});
+  links[2][0] = 0;  // renumbered 2 = sample 7
+  const std::vector<std::uint32_t> rank = {5, 6, 7};  // names only: the check reads no unrank
+  try {
+    check_links(links, "test", rank);
+    FAIL() << "a one-sided link passed";
+  } catch (const InternalError& e) {
+    EXPECT_NE(std::string(e.what()).find("sample 7 slot 0"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("link to 5 is not mutual"), std::string::npos) << e.what();
   }
 }
 

@@ -6,29 +6,34 @@
 
 namespace fitconnect::detail {
 
-void check_links(const Links& links, const std::string& stage) {
+void check_links(const Links& links, const std::string& stage, std::span<const std::uint32_t> rank) {
   const auto n = static_cast<std::uint32_t>(links.size());
+  auto name = [&](std::uint32_t i) { return std::to_string(rank.empty() || i >= n ? i : rank[i]); };
   for (std::uint32_t i = 0; i < n; ++i) {
     for (int s = 0; s < 2; ++s) {
       const std::uint32_t q = links[i][s];
       if (q == kNone) continue;
       auto fail = [&](const std::string& why) {
-        throw InternalError("fitconnect internal error after " + stage + ": sample " +
-                            std::to_string(i) + " slot " + std::to_string(s) + ": " + why +
+        throw InternalError("fitconnect internal error after " + stage + ": sample " + name(i) +
+                            " slot " + std::to_string(s) + ": " + why +
                             " (this is a bug; please report it with the input)");
       };
       if (q >= n) fail("partner index out of range");
       if (q == i) fail("linked to itself");
       if (links[i][1 - s] == q) fail("both slots hold the same partner");
-      if (links[q][0] != i && links[q][1] != i)
-        fail("link to " + std::to_string(q) + " is not mutual");
+      if (links[q][0] != i && links[q][1] != i) fail("link to " + name(q) + " is not mutual");
     }
   }
 }
 
-std::vector<Chain> extract_chains(const Links& links) {
-  check_links(links, "reconstruction");
+std::vector<Chain> extract_chains(const Links& links, std::span<const std::uint32_t> rank,
+                                  std::span<const std::uint32_t> unrank) {
+  check_links(links, "reconstruction", rank);
   const auto n = static_cast<std::uint32_t>(links.size());
+  // Ends, starts and directions are chosen by sample index (key); the walks follow the links'
+  // own numbering, where a curve's samples sit close in memory.
+  auto key = [&](std::uint32_t i) { return rank.empty() ? i : rank[i]; };
+  auto in_links = [&](std::uint32_t k) { return unrank.empty() ? k : unrank[k]; };
   std::vector<char> seen(n, 0);
   std::vector<Chain> chains;
   auto walk = [&](std::uint32_t start, std::uint32_t first_step) {
@@ -37,9 +42,9 @@ std::vector<Chain> extract_chains(const Links& links) {
     std::uint32_t next = first_step;
     while (true) {
       if (seen[cur]) throw InternalError("fitconnect internal error: sample " +
-                                         std::to_string(cur) + " visited twice while ordering");
+                                         std::to_string(key(cur)) + " visited twice while ordering");
       seen[cur] = 1;
-      chain.vertices.push_back(cur);
+      chain.vertices.push_back(key(cur));
       if (next == kNone) break;
       if (next == start) { chain.closed = true; break; }
       prev = cur;
@@ -49,13 +54,16 @@ std::vector<Chain> extract_chains(const Links& links) {
     return chain;
   };
   // Open chains first from their ends (degree 1), so that a cycle walk never starts mid-path.
-  for (std::uint32_t i = 0; i < n; ++i) {
+  for (std::uint32_t k = 0; k < n; ++k) {
+    const std::uint32_t i = in_links(k);
     if (seen[i] || degree(links, i) != 1) continue;
     chains.push_back(walk(i, links[i][0] != kNone ? links[i][0] : links[i][1]));
   }
-  for (std::uint32_t i = 0; i < n; ++i) {
+  for (std::uint32_t k = 0; k < n; ++k) {
+    const std::uint32_t i = in_links(k);
     if (seen[i] || degree(links, i) != 2) continue;
-    chains.push_back(walk(i, std::min(links[i][0], links[i][1])));
+    const std::uint32_t a = links[i][0], b = links[i][1];
+    chains.push_back(walk(i, key(a) < key(b) ? a : b));
     if (!chains.back().closed)
       throw InternalError("fitconnect internal error: a component without ends is not a cycle");
   }

@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -21,8 +22,10 @@ inline int degree(const Links& links, std::uint32_t i) {
 }
 
 /// Throws InternalError (naming `stage`) if a link is one-sided, points to itself, out of range, or
-/// both slots hold the same partner.
-void check_links(const Links& links, const std::string& stage);
+/// both slots hold the same partner. With `rank` (links over a renumbering, spatial_order.h) the
+/// message names sample rank[i] instead of i.
+void check_links(const Links& links, const std::string& stage,
+                 std::span<const std::uint32_t> rank = {});
 
 /// A connected component of the link graph, in walking order.
 struct Chain {
@@ -33,6 +36,11 @@ struct Chain {
 /// Every component with at least one link, as an ordered chain. Deterministic: open chains start
 /// at their smaller-index end, cycles at their smallest index, walking towards the smaller-index
 /// neighbour; chains are sorted by first vertex. Checks the links first (check_links).
-std::vector<Chain> extract_chains(const Links& links);
+/// With a permutation (`rank`: links index -> sample index, `unrank` its inverse), `links` are over
+/// the renumbered samples and the chains come out over the sample indices, exactly as
+/// extract_chains(links_to_work(links, ...)) would give them; the walks then follow the
+/// renumbering's memory order (docs/performance.md, fourteenth round).
+std::vector<Chain> extract_chains(const Links& links, std::span<const std::uint32_t> rank = {},
+                                  std::span<const std::uint32_t> unrank = {});
 
 }  // namespace fitconnect::detail

@@ -38,9 +38,12 @@ double lap(Clock::time_point& since) {
 
 /// What a connectivity method produced on the distinct samples.
 struct Connection {
-  Links links;
+  Links links;                // in the internal (spatial) numbering, as `fit` below
   std::vector<State> state;   // empty for HNN-Crust
-  std::vector<PointFit> fit;  // empty for HNN-Crust
+  // Empty for HNN-Crust. In the internal (spatial) numbering, unlike the rest: sample u of the
+  // work set has fit[order.unrank[u]], whose side lists hold internal indices too (only the
+  // circle is read from here on).
+  std::vector<PointFit> fit;
   std::vector<Point> blended;  // §4.4 output positions (work frame); empty unless denoised
   std::vector<FitResiduals> residuals;  // of each fit over its fitted points (for Sample::noise)
 };
@@ -112,9 +115,9 @@ Connection run_fitconnect(const NeighborIndex& index, const SpatialOrder& order,
   for (const GrowingNeighbors& k : st.knn)
     stats.largest_neighbourhood = std::max<std::uint64_t>(stats.largest_neighbourhood, k.size());
   stats.pass_cap_hit = st.pending->cap_hit();
-  // Back to the work set's numbering. The neighbour lists and R(q) are done with: free them
-  // first, and permute the fits in place, so that the peak memory holds one set of fits (at
-  // 10^6 samples each megabyte first touched costs milliseconds, docs/performance.md).
+  // Towards the output. The neighbour lists and R(q) are done with: free them
+  // first, so that the blending's and the output's arrays can reuse their memory (at 10^6
+  // samples each megabyte first touched costs milliseconds, docs/performance.md).
   std::vector<GrowingNeighbors>().swap(st.knn);
   std::vector<std::uint32_t>().swap(st.prefetched);
   st.referrers = ReferrerLists(0);
@@ -138,27 +141,13 @@ Connection run_fitconnect(const NeighborIndex& index, const SpatialOrder& order,
     for (auto i = static_cast<std::uint32_t>(begin); i < end; ++i)
       if (st.fit[i].exists()) out.residuals[order.rank[i]] = fit_residuals(st.fit[i], st.points, i);
   });
-  out.links = links_to_work(st.links, order);
+  out.links = std::move(st.links);
   out.state = large_vector<State>(n);
   parallel_for(n, threads, [&](std::size_t begin, std::size_t end) {  // each i on its own
-    for (std::size_t i = begin; i < end; ++i) {
-      out.state[order.rank[i]] = st.state[i];
-      for (std::uint32_t& x : st.fit[i].side.all()) x = order.rank[x];
-    }
+    for (std::size_t i = begin; i < end; ++i) out.state[order.rank[i]] = st.state[i];
   });
-  // fit[rank[i]] = old fit[i], by following the permutation's cycles.
-  std::vector<bool> placed(n, false);
-  for (std::uint32_t start = 0; start < n; ++start) {
-    if (placed[start]) continue;
-    PointFit carried = std::move(st.fit[start]);
-    std::uint32_t from = start;
-    while (!placed[from]) {
-      placed[from] = true;
-      const std::uint32_t to = order.rank[from];
-      std::swap(carried, st.fit[to]);
-      from = to;
-    }
-  }
+  // The fits stay in the internal numbering: permuting them in place followed the permutation's
+  // cycles, one dependent random access per sample (docs/performance.md, fourteenth round).
   out.fit = std::move(st.fit);
   return out;
 }
@@ -207,7 +196,7 @@ Result reconstruct(std::span<const Point> input, const Options& options) {
   Connection conn;
   const double tree_seconds = result.stats.phases.neighbours;
   switch (options.method) {
-    case Method::hnn_crust: conn.links = links_to_work(hnn_crust(index), order); break;
+    case Method::hnn_crust: conn.links = hnn_crust(index); break;
     case Method::fitconnect: conn = run_fitconnect(index, order, options, result.stats); break;
   }
   // run_fitconnect() booked its k-NN prefetch under neighbours and its blending under denoise; the
@@ -216,7 +205,7 @@ Result reconstruct(std::span<const Point> input, const Options& options) {
                                 result.stats.phases.denoise;
   // Output positions in the work frame: blended (§4.4) or the raw samples.
   const std::vector<Point>& positions = conn.blended.empty() ? work.points : conn.blended;
-  auto chains = extract_chains(conn.links);
+  auto chains = extract_chains(conn.links, order.rank, order.unrank);
 
   // Per-sample data in the caller's indices; duplicates point at their representative.
   const auto n = static_cast<std::uint32_t>(input.size());
@@ -228,7 +217,8 @@ Result reconstruct(std::span<const Point> input, const Options& options) {
       const std::uint32_t u = work.unique_of[i];
       const std::uint32_t rep = work.original[u];
       if (rep != i) s.duplicate_of = rep;
-      else if (!conn.fit.empty()) fill_sample_fit(s, conn.fit[u], conn.residuals[u], u, work);
+      else if (!conn.fit.empty())
+        fill_sample_fit(s, conn.fit[order.unrank[u]], conn.residuals[u], u, work);
     }
   });
   result.stats.duplicates = n - work.points.size();
@@ -259,8 +249,9 @@ Result reconstruct(std::span<const Point> input, const Options& options) {
         if (cross(tangent, s.normal) > 0) s.normal = -1.0 * s.normal;
       }
       const bool corner = !conn.state.empty() && conn.state[u] == State::corner;
-      s.kind = corner ? SampleClass::corner
-               : degree(conn.links, u) == 2 ? SampleClass::curve : SampleClass::terminus;
+      s.kind = corner                                   ? SampleClass::corner
+               : degree(conn.links, order.unrank[u]) == 2 ? SampleClass::curve
+                                                          : SampleClass::terminus;
       curve.indices.push_back(i);
       curve.points.push_back(s.position);
       curve.noise.max = std::max(curve.noise.max, s.noise);
