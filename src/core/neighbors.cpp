@@ -99,13 +99,21 @@ std::size_t NeighborIndex::nearest_small(Point query, std::size_t k, std::uint32
   // Ask for one more than needed: if the extra one is strictly farther than the k-th, the k
   // nearest are unambiguous; otherwise collect the whole tie shell by a radius search.
   const std::size_t m = std::min(k + 1, n);
-  // Scratch reused across calls (one set per thread): this runs once per sample and growth.
-  thread_local std::vector<std::uint32_t> idx;
-  thread_local std::vector<double> d2;
+  if (m > kSmallQuery + 1) throw std::invalid_argument("nearest_small: k too large");
+  std::uint32_t idx[kSmallQuery + 1];
+  double d2[kSmallQuery + 1];
+  const std::size_t found = impl_->tree.knnSearch(q, m, idx, d2);
+  // nanoflann returns them sorted by distance. With no two at the same distance that is the
+  // (distance, key) order, and the k-th is strictly nearer than the one after it: the answer.
+  bool distinct = true;
+  for (std::size_t i = 1; i < found && distinct; ++i) distinct = d2[i - 1] < d2[i];
+  if (distinct) {
+    const std::size_t count = std::min(k, found);
+    std::copy(idx, idx + count, out);
+    return count;
+  }
+  // Scratch reused across calls (one per thread) for the rare ties.
   thread_local std::vector<std::pair<double, std::uint32_t>> cand;
-  idx.resize(m);
-  d2.resize(m);
-  const std::size_t found = impl_->tree.knnSearch(q, m, idx.data(), d2.data());
   cand.resize(found);
   for (std::size_t i = 0; i < found; ++i) cand[i] = {d2[i], key(idx[i])};
   std::sort(cand.begin(), cand.end());
