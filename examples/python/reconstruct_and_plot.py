@@ -7,6 +7,10 @@ The shape, a flower-like closed curve plus an open arc, is sampled in NumPy with
 generator, each sample moved by up to 1% of the shape's size (the paper's noise model), and a
 few outliers are sprinkled around. The plot shows the input, the curves (closed ones filled
 lightly) and the removed samples. Needs matplotlib; renders headless (Agg backend).
+
+`--arc-radius 2.2` brings the arc closer to the flower and shows the known limitation of open
+curves (README, "Known limitations"): the arc's ends keep growing their neighbourhoods, one of
+them takes in the flower, and the two curves are joined into one open curve.
 """
 
 from __future__ import annotations
@@ -22,14 +26,14 @@ import numpy as np  # noqa: E402
 import fitconnect  # noqa: E402
 
 
-def noisy_shape(seed: int = 2018) -> np.ndarray:
+def noisy_shape(seed: int = 2018, arc_radius: float = 2.6) -> np.ndarray:
     """An (N, 2) array: a noisy five-petal closed curve, a noisy open arc and a few outliers."""
     rng = np.random.default_rng(seed)
     t = np.sort(rng.uniform(0, 2 * np.pi, 400))
     r = 1.0 + 0.25 * np.cos(5 * t)
     flower = np.c_[r * np.cos(t), r * np.sin(t)]
     s = np.sort(rng.uniform(0.2 * np.pi, 0.8 * np.pi, 120))
-    arc = np.c_[2.2 * np.cos(s), 2.2 * np.sin(s) - 0.4]
+    arc = np.c_[arc_radius * np.cos(s), arc_radius * np.sin(s) - 0.4]
     points = np.vstack([flower, arc])
     # Noise: a length uniform in [0, delta] along a uniformly random direction.
     delta = 0.01 * np.ptp(points, axis=0).max()
@@ -69,8 +73,11 @@ def main() -> None:
     parser.add_argument("png", help="output PNG file")
     parser.add_argument("--method", default="fitconnect", choices=fitconnect.METHODS)
     parser.add_argument("--seed", type=int, default=2018, help="seed of the sampled shape")
+    parser.add_argument("--arc-radius", type=float, default=2.6,
+                        help="radius of the open arc (the flower's petals reach 1.25; at 2.2 the "
+                             "arc's end grows into the flower, a known limitation)")
     args = parser.parse_args()
-    points = noisy_shape(args.seed)
+    points = noisy_shape(args.seed, args.arc_radius)
     result = fitconnect.reconstruct(points, method=args.method)
     plot(points, result, args.png)
     print(f"{result!r} -> {args.png}")

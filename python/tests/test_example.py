@@ -35,3 +35,27 @@ def test_reconstruct_and_plot_writes_a_non_trivial_png(tmp_path):
     assert len(colours) > 50
     white = np.all(image[..., :3] > 0.99, axis=-1).mean()
     assert 0.3 < white < 0.995
+
+
+def test_the_examples_shape_gives_a_closed_flower_and_an_open_arc():
+    if not fitconnect_available():
+        import pytest
+        pytest.skip("the fitconnect module is not built")
+    import importlib.util
+    import fitconnect
+
+    spec = importlib.util.spec_from_file_location("example", EXAMPLES / "reconstruct_and_plot.py")
+    example = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(example)
+    points = example.noisy_shape()  # 400 flower samples, 120 arc samples, 12 outliers
+    result = fitconnect.reconstruct(points)
+    sizes = sorted(((len(c.indices), bool(c.closed)) for c in result.curves), reverse=True)
+    # The flower is one closed curve, the arc one open curve; most samples are on them.
+    assert sizes[0][1] and sizes[0][0] >= 250, sizes
+    assert not sizes[1][1] and sizes[1][0] >= 80, sizes
+    # The flower's vertices all lie within its petals' reach (1.25 plus the noise), the open
+    # curve's nearly all on the arc (y >= 1.13; an end may take an outlier).
+    arc = result.curves[[len(c.indices) for c in result.curves].index(sizes[1][0])]
+    flower = result.curves[[len(c.indices) for c in result.curves].index(sizes[0][0])]
+    assert np.all(np.hypot(points[flower.indices, 0], points[flower.indices, 1]) < 1.4)
+    assert np.mean(points[arc.indices, 1] > 0.9) > 0.9
