@@ -70,8 +70,8 @@ constexpr std::size_t kLeafSize = 16;
 struct NeighborIndex::Impl {
   Cloud cloud;
   Tree tree;
-  // nanoflann's constructor builds the tree unless told not to; it is built once, here (it was
-  // built twice, by the constructor and again by this call, until session 16).
+  // nanoflann's constructor builds the tree unless told not to (SkipInitialBuildIndex): without
+  // the flag it would be built twice, there and by the buildIndex() below.
   explicit Impl(std::span<const Point> p)
       : cloud{p},
         tree(2, cloud,
