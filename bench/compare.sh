@@ -16,10 +16,12 @@
 # instead runs this checkout's bench/output_hash.cpp, compiled against each revision, on the
 # shared data files and the three cases at N (default 10^5), and prints the lines that differ:
 # exit 0 when every output, per-sample record and loop counter is the same, 1 when not.
-#   bench/compare.sh REV_A REV_B --files [--rounds N] [--reps R] [--threads T] [--only LIST]
+#   bench/compare.sh REV_A REV_B --files [--rounds N] [--reps R] [--threads T] [--only LIST] [--cold]
 # times the shared data files warm instead (bench/file_times.cpp: best of R runs per file in one
 # process, default 10), N rounds (default 5) with the two builds alternating and their order
-# swapped every round; prints each side's best and B/A per file and the geometric mean.
+# swapped every round; prints each side's best and B/A per file and the geometric mean. With
+# --cold every run is a fresh process, as the CLI run once per file is (each round gives the
+# median of its R runs, the table the median of the rounds).
 set -euo pipefail
 if (($# < 2)); then
   { sed -n '2,5p' "$0"; grep '^#   bench/compare.sh REV_A REV_B --' "$0"; } | sed 's/^# \{0,1\}//'
@@ -82,14 +84,17 @@ if [[ " $* " == *" --files "* ]]; then
       --files) shift ;;
       --rounds) ROUNDS=${2:?compare: --rounds needs a value}; shift 2 ;;
       --reps | --threads | --only) TIME_ARGS+=("$1" "${2:?compare: $1 needs a value}"); shift 2 ;;
-      *) echo "compare: --files takes only --rounds, --reps, --threads and --only, not '$1'" >&2; exit 2 ;;
+      --cold) TIME_ARGS+=("$1"); shift ;;
+      *) echo "compare: --files takes only --rounds, --reps, --threads, --only and --cold, not '$1'" >&2; exit 2 ;;
     esac
   done
   exec python3 - "$REV_A" "$(dirname "$BIN_A")/file_times" "$REV_B" "$(dirname "$BIN_B")/file_times" \
     "$ROUNDS" "${TIME_ARGS[@]}" <<'PY'
-import math, subprocess, sys
+import math, statistics, subprocess, sys
 rev_a, bin_a, rev_b, bin_b, rounds, *args = sys.argv[1:]
+cold = "--cold" in args
 best = {"a": {}, "b": {}}
+runs = {"a": {}, "b": {}}
 order = []
 for r in range(int(rounds)):
     for side, binary in ([("a", bin_a), ("b", bin_b)] if r % 2 == 0 else [("b", bin_b), ("a", bin_a)]):
@@ -101,7 +106,12 @@ for r in range(int(rounds)):
             name, seconds = line.split()
             if name not in order: order.append(name)
             best[side][name] = min(best[side].get(name, math.inf), float(seconds))
-print(f"A = {rev_a}, B = {rev_b}; warm, best of {rounds} rounds (each the best of its runs); flags: {' '.join(args) or 'none'}\n")
+            runs[side].setdefault(name, []).append(float(seconds))
+if cold:
+    best = {side: {name: statistics.median(v) for name, v in runs[side].items()} for side in runs}
+    print(f"A = {rev_a}, B = {rev_b}; cold (a fresh process per run), median of {rounds} rounds (each the median of its runs); flags: {' '.join(args)}\n")
+else:
+    print(f"A = {rev_a}, B = {rev_b}; warm, best of {rounds} rounds (each the best of its runs); flags: {' '.join(args) or 'none'}\n")
 print("| file | A (ms) | B (ms) | B/A |")
 print("|---|---:|---:|---:|")
 logs = []
