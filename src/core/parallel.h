@@ -7,6 +7,10 @@
 #include <thread>
 #include <vector>
 
+#if defined(__linux__)
+#include <sched.h>
+#endif
+
 namespace fitconnect::detail {
 
 /// The thread count for Options::threads (0 = all cores).
@@ -22,6 +26,37 @@ inline unsigned resolve_threads(unsigned requested) {
   return cores;
 }
 
+/// The CPU the calling thread runs on, or -1 where that cannot be known.
+inline int current_cpu() {
+#if defined(__linux__)
+  return sched_getcpu();
+#else
+  return -1;
+#endif
+}
+
+/// Called first thing on a new worker thread with the CPU its spawner ran on: if the worker
+/// started there too, it moves to another CPU it may use, and then gets its full CPU set back.
+/// Linux places a new thread on its parent's CPU (on this 2-vCPU machine every time, measured):
+/// there it only runs when the busy parent is preempted, until the load balancer moves one of
+/// them, which in a reconstruction of a few milliseconds may be never (docs/performance.md,
+/// sixteenth round). Placement only: no effect on results. Best effort, silent if refused.
+inline void leave_cpu(int spawner_cpu) {
+#if defined(__linux__)
+  if (spawner_cpu < 0 || sched_getcpu() != spawner_cpu) return;
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  if (sched_getaffinity(0, sizeof allowed, &allowed) != 0) return;
+  if (!CPU_ISSET(spawner_cpu, &allowed) || CPU_COUNT(&allowed) < 2) return;
+  cpu_set_t others = allowed;
+  CPU_CLR(spawner_cpu, &others);
+  if (sched_setaffinity(0, sizeof others, &others) != 0) return;  // migrates before returning
+  sched_setaffinity(0, sizeof allowed, &allowed);
+#else
+  (void)spawner_cpu;
+#endif
+}
+
 /// Calls body(begin, end) on disjoint chunks covering [0, n), on up to `threads` threads.
 /// Small ranges (< min_chunk items per thread) run on the calling thread.
 template <class Body>
@@ -34,9 +69,14 @@ void parallel_for(std::size_t n, unsigned threads, Body&& body, std::size_t min_
   std::vector<std::thread> pool;
   pool.reserve(t - 1);
   const std::size_t chunk = (n + t - 1) / t;
+  const int cpu = current_cpu();
   for (std::size_t i = 1; i < t; ++i) {
     const std::size_t b = i * chunk, e = std::min(n, b + chunk);
-    if (b < e) pool.emplace_back([&body, b, e] { body(b, e); });
+    if (b < e)
+      pool.emplace_back([&body, b, e, cpu] {
+        leave_cpu(cpu);
+        body(b, e);
+      });
   }
   body(std::size_t{0}, std::min(n, chunk));
   for (auto& th : pool) th.join();

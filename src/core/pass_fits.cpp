@@ -1,20 +1,23 @@
 #include "core/pass_fits.h"
 
 #include <algorithm>
+#include <chrono>
 #include <exception>
 #include <utility>
 
 #include "core/connect.h"
 #include "core/huge_pages.h"
+#include "core/parallel.h"
 
 namespace fitconnect::detail {
 namespace {
 
 /// A plan is worth a helper thread once it holds this many fitted points (about 0.1 ms of work).
 constexpr std::size_t kWorthAThread = 4096;
-/// Yields before the helper sleeps between plans: passes follow each other within microseconds,
-/// but a helper that spins longer burns its core for little (a visit never waits for it to wake).
-constexpr int kSpins = 64;
+/// How long the helper yields before it sleeps between plans: passes follow each other within
+/// microseconds to a few milliseconds, and every sleep is a chance for the scheduler to wake the
+/// helper on the main thread's CPU, where it shares that core until a balancer moves it.
+constexpr auto kSpinFor = std::chrono::microseconds(1000);
 
 void relax() {
 #if defined(__x86_64__) || defined(__i386__)
@@ -224,7 +227,10 @@ void PassFits::start_pass(ConnectState& st) {
   }
   if (!helper_.joinable()) {
     try {
-      helper_ = std::thread([this] { run(); });
+      helper_ = std::thread([this, cpu = current_cpu()] {
+        leave_cpu(cpu);
+        run();
+      });
     } catch (const std::exception&) {
       mode_ = Mode::synchronous;  // no thread to be had: plans are only bookkeeping now
       min_size_ = static_cast<std::size_t>(-1);
@@ -270,10 +276,12 @@ std::optional<PointFit> PassFits::claim(std::uint32_t p, std::size_t size) {
 void PassFits::run() {
   std::uint64_t seen = 0;
   while (true) {
-    // Wait for a new plan: spin briefly (passes follow each other within microseconds), then
-    // sleep.
-    for (int spin = 0; generation_.load() == seen && spin < kSpins; ++spin)
+    // Wait for a new plan: yield for a while (kSpinFor), then sleep.
+    const auto until = std::chrono::steady_clock::now() + kSpinFor;
+    for (unsigned spin = 1; generation_.load() == seen; ++spin) {
       std::this_thread::yield();
+      if (spin % 32 == 0 && std::chrono::steady_clock::now() > until) break;
+    }
     if (generation_.load() == seen) {
       sleeping_.store(true);
       generation_.wait(seen);
