@@ -11,7 +11,8 @@
 # --schedule S sets Options::schedule on both sides, --schedule-a/-b on one (tiled or reference;
 # revisions before the tiled schedule accept only reference). E.g. the two schedules of one build:
 #   bench/compare.sh HEAD HEAD --schedule-a reference
-# Builds are cached by commit in build/compare/<sha>/; delete that folder to rebuild.
+# Builds are cached by commit in build/compare/<sha>/ (redone when the bench drivers here change);
+# delete that folder to rebuild.
 #   bench/compare.sh REV_A REV_B --outputs [--n N] [--threads T]
 # instead runs this checkout's bench/output_hash.cpp, compiled against each revision, on the
 # shared data files and the three cases at N (default 10^5), and prints the lines that differ:
@@ -42,7 +43,11 @@ build_rev() {
   sha=$(git -C "$ROOT" rev-parse --verify "$1^{commit}") || { echo "compare: no revision '$1'" >&2; exit 2; }
   sha=${sha:0:12}
   dir="$OUT/$sha"
-  if [[ ! -x "$dir/scaling" || ! -x "$dir/output_hash" || ! -x "$dir/file_times" ]]; then
+  # The drivers are this checkout's: a cached build made from other driver sources is redone.
+  local drivers
+  drivers=$(cat "$ROOT"/bench/{scaling.cpp,output_hash.cpp,file_times.cpp,bench_inputs.h,shared_data.h} | cksum)
+  if [[ ! -x "$dir/scaling" || ! -x "$dir/output_hash" || ! -x "$dir/file_times" ||
+        "$(cat "$dir/drivers" 2>/dev/null)" != "$drivers" ]]; then
     echo "compare: building $1 ($sha) in $dir" >&2
     rm -rf "$dir/src"
     git -C "$ROOT" worktree prune
@@ -66,6 +71,7 @@ build_rev() {
       -o "$dir/file_times.tmp" "$ROOT/bench/file_times.cpp" "$dir/build/libfitconnect.a" -pthread \
       || { echo "compare: compiling bench/file_times.cpp against $1 failed" >&2; exit 1; }
     mv "$dir/file_times.tmp" "$dir/file_times"
+    echo "$drivers" >"$dir/drivers"
     # The source worktree is only needed for the build: remove it, keep the binary.
     git -C "$ROOT" worktree remove --force "$dir/src"
   fi
