@@ -9,7 +9,7 @@
 #                               machine's (-march=native, FITCONNECT_NATIVE: ~5 % faster, the same
 #                               results bit for bit) and may not start on an older CPU
 # clang and libclang-rt-14-dev are for the libFuzzer harnesses (scripts/fuzz.sh); the sanitizer
-# build (scripts/sanitize.sh) uses gcc's ASan/UBSan runtimes.
+# builds (scripts/sanitize.sh) use gcc's ASan/UBSan and TSan runtimes (they come with g++).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
