@@ -33,16 +33,19 @@ namespace fs = std::filesystem;
 
 constexpr const char* kUsage =
     "usage: file_times [--data DIR] [--reps R] [--threads T] [--only NAME[,NAME...]] [--cold]\n"
+    "                  [--no-reserve-heap]\n"
     "  --data DIR   the shared data folder (default: the one CMake was given, else ../shared/data)\n"
     "  --reps R     runs per file in this process, the best is printed (default 10)\n"
     "  --threads T  Options::threads (default 0 = all cores)\n"
     "  --only LIST  only these files (names without .txt, e.g. Monitor0,fish)\n"
     "  --cold       each run in a fresh process (this program run again for the one file); the\n"
-    "               median of the R runs is printed\n";
+    "               median of the R runs is printed\n"
+    "  --no-reserve-heap  do not call reserve_heap() before the runs, as the CLI does (untimed, as\n"
+    "               in the CLI's seconds; revisions without it never call it)\n";
 
 /// One run of `self --data DIR --threads T --only NAME --reps 1` in a fresh process: its seconds.
 double cold_run(const std::string& self, const fs::path& data, unsigned threads,
-                const std::string& name) {
+                const std::string& name, bool reserve) {
   int out[2];
   if (pipe(out) != 0) throw std::runtime_error("pipe failed");
   const std::string data_arg = data.string(), threads_arg = std::to_string(threads);
@@ -53,7 +56,8 @@ double cold_run(const std::string& self, const fs::path& data, unsigned threads,
     close(out[0]);
     close(out[1]);
     const char* args[] = {self.c_str(), "--data", data_arg.c_str(), "--threads", threads_arg.c_str(),
-                          "--only", name.c_str(), "--reps", "1", nullptr};
+                          "--only", name.c_str(), "--reps", "1",
+                          reserve ? nullptr : "--no-reserve-heap", nullptr};
     execv(self.c_str(), const_cast<char* const*>(args));
     _exit(127);
   }
@@ -82,6 +86,7 @@ int main(int argc, char** argv) {
   unsigned threads = 0;
   std::set<std::string> only;
   bool cold = false;
+  bool reserve = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&] { return bench::option_value(argc, argv, i, "file_times", kUsage); };
@@ -90,6 +95,7 @@ int main(int argc, char** argv) {
       else if (a == "--reps") reps = std::max(1, std::stoi(value()));
       else if (a == "--threads") threads = static_cast<unsigned>(std::stoul(value()));
       else if (a == "--cold") cold = true;
+      else if (a == "--no-reserve-heap") reserve = false;
       else if (a == "--only") {
         std::stringstream list(value());
         for (std::string name; std::getline(list, name, ',');)
@@ -116,7 +122,7 @@ int main(int argc, char** argv) {
       if (!only.empty() && !only.count(file.stem())) continue;
       if (cold) {
         std::vector<double> runs;
-        for (int r = 0; r < reps; ++r) runs.push_back(cold_run(self, data, threads, file.stem()));
+        for (int r = 0; r < reps; ++r) runs.push_back(cold_run(self, data, threads, file.stem(), reserve));
         std::sort(runs.begin(), runs.end());
         const std::size_t m = runs.size();
         const double median = m % 2 == 1 ? runs[m / 2] : 0.5 * (runs[m / 2 - 1] + runs[m / 2]);
@@ -126,6 +132,9 @@ int main(int argc, char** argv) {
         continue;
       }
       const std::vector<Point> points = bench::read_in_ref_frame(file);
+#ifdef FITCONNECT_HAS_RESERVE_HEAP
+      if (reserve) reserve_heap(points.size());  // no-op once enough heap is free
+#endif
       Options options;
       options.threads = threads;
       double best = 1e300;

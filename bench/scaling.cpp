@@ -34,6 +34,7 @@ using namespace fitconnect;
 constexpr const char* kUsage =
     "usage: scaling [--max N] [--repeat R] [--threads T] [--json] [--budget S] [--timeout S]\n"
     "               [--case NAME[,NAME...]] [--n N] [--seed S] [--no-denoise] [--schedule S]\n"
+    "               [--no-reserve-heap]\n"
     "  --max N      largest size (default 1000000); sizes are 10^3, 10^4, 10^5, 10^6\n"
     "  --n N        run this one size only (any N >= 3)\n"
     "  --repeat R   runs per size, the median is reported (default 3 for N <= 1e5, else 1)\n"
@@ -45,6 +46,8 @@ constexpr const char* kUsage =
     "  --no-denoise Options::denoise = false\n"
     "  --schedule S Options::schedule: tiled or reference (default: the library's default;\n"
     "               revisions before the tiled schedule have only reference)\n"
+    "  --no-reserve-heap  do not call reserve_heap() before reconstruct(), as the CLI does (it\n"
+    "               is in the timed run; revisions without it never call it)\n"
     "  --json       one JSON document instead of the Markdown table\n";
 
 struct Args {
@@ -57,6 +60,7 @@ struct Args {
   std::vector<std::string> cases = bench::case_names();
   std::uint64_t seed = 1;
   bool denoise = true;
+  bool reserve_heap = true;  // as the CLI does
   std::string schedule;  // empty: the library's default
   bool json = false;
 };
@@ -139,6 +143,7 @@ Args parse_args(int argc, char** argv) {
     else if (f == "--timeout") a.timeout = static_cast<unsigned>(std::ceil(parse_seconds(f, value())));
     else if (f == "--seed") a.seed = parse_count(f, value());
     else if (f == "--no-denoise") a.denoise = false;
+    else if (f == "--no-reserve-heap") a.reserve_heap = false;
     else if (f == "--schedule") {
       a.schedule = value();
       if (a.schedule != "tiled" && a.schedule != "reference")
@@ -174,6 +179,9 @@ Args parse_args(int argc, char** argv) {
     o.denoise = a.denoise;
     set_schedule(o, a.schedule);
     const auto t0 = std::chrono::steady_clock::now();
+#ifdef FITCONNECT_HAS_RESERVE_HEAP
+    if (a.reserve_heap) reserve_heap(pts.size());
+#endif
     const Result res = reconstruct(pts, o);
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     r.points = pts.size();

@@ -1,16 +1,23 @@
 // Large arrays on huge pages (src/core/huge_pages.h): large_vector() is an ordinary vector to its
 // users, and on Linux with transparent huge pages in "madvise" or "always" mode its buffer lies in
 // a mapping the kernel may back with 2 MB pages (/proc/self/smaps "THPeligible"), which an
-// unadvised buffer of the same size is not in "madvise" mode.
+// unadvised buffer of the same size is not in "madvise" mode. reserve_heap() grows glibc's heap
+// once, advises the growth and leaves the next allocations on it; results do not change.
 #include <gtest/gtest.h>
+#if defined(__GLIBC__)
+#include <unistd.h>
+#endif
 
 #include <cstdint>
 #include <fstream>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
 
 #include "core/huge_pages.h"
+#include "fitconnect/fitconnect.h"
+#include "fitconnect/sample.h"
 #include "fitconnect/types.h"
 
 using namespace fitconnect;
@@ -75,6 +82,81 @@ TEST(HugePages, LargeBuffersAreAdvisedWhereTheKernelAllowsIt) {
     EXPECT_EQ(thp_eligible(unadvised.data() + n / 2).value_or(-1), 0)
         << "an unadvised buffer should not be eligible in madvise mode";
   }
+}
+
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+constexpr bool kGlibcMalloc = true;
+#else
+constexpr bool kGlibcMalloc = false;  // another allocator, or a sanitizer's: reserve_heap() is off
+#endif
+
+const void* heap_end() {
+#if defined(__GLIBC__)
+  return sbrk(0);
+#else
+  return nullptr;
+#endif
+}
+
+// Each test runs in a process of its own (gtest_discover_tests), so the heap starts unreserved.
+TEST(ReserveHeap, GrowsTheHeapOnceOnHugePagesAndTheNextAllocationsLieThere) {
+  const auto mode = thp_mode();
+  if (!kGlibcMalloc || !mode || *mode == "never")
+    GTEST_SKIP() << "needs glibc's malloc and transparent huge pages";
+  EXPECT_EQ(reserve_heap(255), 0u) << "below 256 samples nothing is done";
+  const std::size_t points = 20'000;  // 20,000 KB + 16 MB, in whole 2 MB pages
+  const std::size_t advised = reserve_heap(points);
+  EXPECT_GE(advised, points * 1024 + (std::size_t{16} << 20) - (std::size_t{4} << 20));
+  EXPECT_LE(advised, points * 1024 + (std::size_t{18} << 20));
+  const void* const end = heap_end();
+  // A second call finds enough free heap and grows nothing.
+  EXPECT_EQ(reserve_heap(points), 0u);
+  EXPECT_EQ(heap_end(), end);
+  // Blocks up to 32 MB now come from the reserved heap, on memory the kernel may back with 2 MB
+  // pages, without growing it further.
+  std::vector<std::unique_ptr<char[]>> blocks;
+  for (const std::size_t size : {std::size_t{64}, std::size_t{4} << 10, std::size_t{300} << 10,
+                                 std::size_t{6} << 20}) {
+    blocks.emplace_back(new char[size]);
+    const char* const block = blocks.back().get();
+    EXPECT_LT(static_cast<const void*>(block), end) << size << " bytes";
+    const auto eligible = thp_eligible(block + size / 2);
+    if (!eligible) GTEST_SKIP() << "/proc/self/smaps has no THPeligible field here";
+    if (size >= (std::size_t{300} << 10)) {
+      EXPECT_EQ(*eligible, 1) << size << " bytes";
+    }
+  }
+  EXPECT_EQ(heap_end(), end);
+}
+
+TEST(ReserveHeap, ResultsAreTheSameWithAndWithout) {
+  ShapeSpec circle;
+  SampleOptions how;
+  how.count = 3000;
+  how.noise = parse_amount("0.01");
+  how.seed = 7;
+  const std::vector<Point> points = sample_truth(make_shape(circle), how).points;
+  const Result before = reconstruct(points);
+  const std::size_t advised = reserve_heap(points.size());
+  if (kGlibcMalloc && thp_mode().value_or("never") != "never") {
+    EXPECT_GT(advised, 0u);
+  }
+  const Result after = reconstruct(points);
+  ASSERT_EQ(after.curves.size(), before.curves.size());
+  for (std::size_t c = 0; c < before.curves.size(); ++c) {
+    EXPECT_EQ(after.curves[c].closed, before.curves[c].closed);
+    EXPECT_EQ(after.curves[c].indices, before.curves[c].indices) << "curve " << c;
+    ASSERT_EQ(after.curves[c].points.size(), before.curves[c].points.size());
+    for (std::size_t i = 0; i < before.curves[c].points.size(); ++i)
+      ASSERT_TRUE(after.curves[c].points[i] == before.curves[c].points[i]) << c << " " << i;
+  }
+  ASSERT_EQ(after.samples.size(), before.samples.size());
+  for (std::size_t i = 0; i < before.samples.size(); ++i) {
+    EXPECT_EQ(after.samples[i].kind, before.samples[i].kind) << i;
+    EXPECT_EQ(after.samples[i].fit_radius, before.samples[i].fit_radius) << i;
+  }
+  EXPECT_EQ(after.stats.visits, before.stats.visits);
+  EXPECT_EQ(after.stats.operations, before.stats.operations);
 }
 
 }  // namespace

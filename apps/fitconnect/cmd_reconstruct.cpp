@@ -107,6 +107,8 @@ int run(const ReconstructArgs& a) {
   if (points.size() > options.max_points)
     throw InvalidInput(a.input + ": " + std::to_string(points.size()) +
                        " points, more than --max-points " + std::to_string(options.max_points));
+  // One run per process: the heap can be readied for it (see reserve_heap(); same results).
+  reserve_heap(points.size());
   const Result result = reconstruct(points, options);
   if (show_progress) std::fprintf(stderr, "\r%*s\r", 40, "");
 

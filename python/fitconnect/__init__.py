@@ -52,6 +52,7 @@ __all__ = [
     "read_truth",
     "reconstruct",
     "render",
+    "reserve_heap",
     "sample",
     "write",
 ]
@@ -242,6 +243,29 @@ def read_points(path: PathLike) -> np.ndarray:
             is not finite, or it holds no point.
     """
     return _core.read_points(_as_path(path))
+
+
+def reserve_heap(points: int) -> int:
+    """Optional and process-wide: readies the C heap for reconstructing about ``points`` samples.
+
+    On Linux with glibc it grows the heap now by about 1 KB per sample (16 MB to 1 GB of address
+    space) and asks for that part to be backed by 2 MB pages, which saves the page faults of fresh
+    4 KB pages: about 10 % of a run on the paper's larger files, up to a third at 10^4 to 10^5
+    samples on a virtual machine. Results are the same with or without it. Lasting: glibc then
+    serves blocks up to 32 MB (NumPy arrays too) from the heap and keeps freed memory for reuse
+    instead of returning it to the system, so call it in programs that mostly reconstruct, once,
+    from the main thread. Below 256 samples, and on other systems, it does nothing.
+
+    Returns:
+        The bytes newly advised for huge pages; 0 if nothing was done (also when an earlier call
+        left enough free heap).
+
+    Raises:
+        ValueError: ``points`` is negative or not an integer.
+    """
+    if isinstance(points, bool) or not isinstance(points, numbers.Integral) or points < 0:
+        raise ValueError(f"reserve_heap: points must be a non-negative integer, not {points!r}")
+    return _core.reserve_heap(int(points))
 
 
 def write(

@@ -45,6 +45,9 @@ def reconstruct(
 def read_points(path: PathLike) -> npt.NDArray[np.float64]:
     """Reads a point file (text or PLY) into a float64 array of shape (N, 2)."""
 
+def reserve_heap(points: int) -> int:
+    """Readies the C heap for reconstructing about ``points`` samples (Linux/glibc; process-wide)."""
+
 def write(
     result: Result, path: PathLike, *, format: str | None = None, details: bool = False
 ) -> None:

@@ -86,6 +86,9 @@ def reconstruct(
 ) -> Result:
     """Unchecked core call: points must be C-contiguous float64 of shape (N, 2)."""
 
+def reserve_heap(points: int) -> int:
+    """The C++ fitconnect::reserve_heap(), behind fitconnect.reserve_heap()."""
+
 def read_points(path: str) -> npt.NDArray[np.float64]:
     """Unchecked core call behind fitconnect.read_points()."""
 

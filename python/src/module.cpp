@@ -636,6 +636,10 @@ void bind(py::module_& m) {
         "The unchecked core call: points must be a C-contiguous float64 array of shape (N, 2). "
         "Use fitconnect.reconstruct(), which accepts any array-like and explains bad input.");
 
+  m.def(
+      "reserve_heap", [](std::size_t points) { return reserve_heap(points); }, py::arg("points"),
+      "reserve_heap(points) -> int\n\nThe C++ fitconnect::reserve_heap(), behind "
+      "fitconnect.reserve_heap().");
   m.def("read_points", &run_read_points, py::arg("path"),
         "read_points(path) -> numpy.ndarray\n\nUnchecked core call behind fitconnect.read_points().");
   m.def("write", &run_write, py::arg("result"), py::arg("path"), py::arg("format"),

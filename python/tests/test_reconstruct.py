@@ -383,3 +383,24 @@ def test_max_passes_stops_the_loop_and_says_so():
         fitconnect.reconstruct(points, max_passes=2.0)
     with pytest.raises(ValueError, match="max_passes must be >= 1"):
         fitconnect.reconstruct(points, max_passes=0)
+
+
+def test_reserve_heap_leaves_the_curves_as_they_were():
+    rng = np.random.default_rng(5)
+    t = rng.uniform(0, 2 * np.pi, 3000)
+    noisy = np.c_[np.cos(t), np.sin(t)] + rng.uniform(-0.003, 0.003, (3000, 2))
+    before = fitconnect.reconstruct(noisy)
+    assert fitconnect.reserve_heap(10) == 0  # below 256 samples nothing is done
+    advised = fitconnect.reserve_heap(len(noisy))
+    assert advised >= 0 and advised % (2 << 20) == 0  # whole 2 MB pages, or nothing
+    after = fitconnect.reconstruct(noisy)
+    assert len(after.curves) == len(before.curves)
+    for a, b in zip(after.curves, before.curves):
+        assert a.closed == b.closed
+        np.testing.assert_array_equal(a.indices, b.indices)
+        np.testing.assert_array_equal(a.points, b.points)
+    np.testing.assert_array_equal(after.sample_class, before.sample_class)
+    np.testing.assert_array_equal(after.positions, before.positions)
+    for bad in (-1, 2.5, "100", True):
+        with pytest.raises(ValueError, match="reserve_heap"):
+            fitconnect.reserve_heap(bad)

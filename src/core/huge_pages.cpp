@@ -1,9 +1,21 @@
 #include "core/huge_pages.h"
 
+#include <algorithm>
+#include <climits>
 #include <cstdint>
+#include <cstdlib>
+#include <mutex>
+#include <vector>
+
+#include "fitconnect/fitconnect.h"
 
 #if defined(__linux__)
 #include <sys/mman.h>
+#endif
+#if defined(__linux__) && defined(__GLIBC__) && defined(MADV_HUGEPAGE)
+#include <malloc.h>
+#include <unistd.h>
+#define FITCONNECT_RESERVE_HEAP 1
 #endif
 
 namespace fitconnect::detail {
@@ -23,3 +35,66 @@ void advise_huge_pages(const void* p, std::size_t bytes) {
 }
 
 }  // namespace fitconnect::detail
+
+namespace fitconnect {
+
+std::size_t reserve_heap(std::size_t points) {
+#if FITCONNECT_RESERVE_HEAP
+  constexpr std::size_t huge = std::size_t{2} << 20;
+  // Peak use is 340-440 bytes per sample at 10^6 and up to 1.4 KB on the noisiest paper files;
+  // address space reserved beyond what a run touches costs nothing.
+  constexpr std::size_t kBytesPerPoint = 1024;
+  constexpr std::size_t kFloor = std::size_t{16} << 20, kCap = std::size_t{1} << 30;
+  constexpr int kLargestHeapBlock = 32 << 20;  // glibc's ceiling for M_MMAP_THRESHOLD (64-bit)
+  constexpr int kDefaultTopPad = 128 << 10;    // glibc's default M_TOP_PAD
+  // A first huge page costs 0.1-0.15 ms to clear, more than the few 4 KB pages a run over fewer
+  // samples touches (measured: 22-157 samples 0.02-0.14 ms slower, 263-2512 faster).
+  constexpr std::size_t kWorthIt = 256;
+  if (points < kWorthIt) return 0;
+  const std::size_t bytes = points * kBytesPerPoint + kFloor;
+  const std::size_t want = std::min(kCap, (bytes + huge - 1) & ~(huge - 1));
+
+  static std::mutex mutex;  // the calls below read and change process-wide malloc state
+  static std::vector<void*> fillers;  // kept reachable: never touched beyond their headers
+  const std::lock_guard lock(mutex);
+  // Enough free heap already (an earlier call): nothing to grow.
+  if (mallinfo2().keepcost >= want) return 0;
+  // Blocks up to 32 MB come from the heap, not from mappings of their own (4 KB pages); freed
+  // memory stays in the heap up to the reservation instead of going back to the system.
+  if (mallopt(M_MMAP_THRESHOLD, kLargestHeapBlock) != 1 ||
+      mallopt(M_TRIM_THRESHOLD, static_cast<int>(std::min<std::size_t>(2 * want, INT_MAX))) != 1)
+    return 0;
+  // Grow the heap now, by `want` at once: a block larger than all free memory cannot be served
+  // from it, so malloc extends the heap by the block plus the top pad. Freed, it returns to the
+  // top of the heap, untouched but for a header at its start.
+  (void)mallopt(M_TOP_PAD, static_cast<int>(want));
+  const std::size_t free_bytes = mallinfo2().fordblks;
+  auto* const before = static_cast<char*>(sbrk(0));
+  void* const block = std::malloc(free_bytes + (std::size_t{64} << 10));
+  auto* const after = static_cast<char*>(sbrk(0));
+  // The whole 2 MB pages of the growth, and the stretch below the first of them where the freed
+  // block (and so the heap's free top) will start.
+  const auto start = reinterpret_cast<std::uintptr_t>(block);
+  const auto begin = (reinterpret_cast<std::uintptr_t>(before) + huge - 1) & ~(huge - 1);
+  const auto end = reinterpret_cast<std::uintptr_t>(after) & ~(huge - 1);
+  const std::size_t gap = begin > start ? begin - start : 0;
+  const bool grown = block != nullptr && after > before && end > begin;
+  std::free(block);
+  (void)mallopt(M_TOP_PAD, kDefaultTopPad);
+  // Not grown by brk (another thread's arena, an allocator that is not glibc's, a sanitizer's):
+  // leave everything else as it is.
+  if (!grown) return 0;
+  if (madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE) != 0) return 0;
+  // Fill the gap below the first advised page with a block that stays allocated, so that the
+  // next allocations start on a huge page. (Advised first: a 4 KB page touched inside a 2 MB
+  // range, here the free top's header, keeps that range on 4 KB pages.)
+  if (gap > 4096)
+    if (void* filler = std::malloc(gap - 32)) fillers.push_back(filler);
+  return end - begin;
+#else
+  (void)points;
+  return 0;
+#endif
+}
+
+}  // namespace fitconnect
