@@ -40,8 +40,8 @@ constexpr const char* kUsage =
     "  --only LIST  only these files (names without .txt, e.g. Monitor0,fish)\n"
     "  --cold       each run in a fresh process (this program run again for the one file); the\n"
     "               median of the R runs is printed\n"
-    "  --no-reserve-heap  do not call reserve_heap() before the runs, as the CLI does (untimed, as\n"
-    "               in the CLI's seconds; revisions without it never call it)\n";
+    "  --no-reserve-heap  do not call reserve_heap() before each run, as the CLI does (timed with\n"
+    "               the run, unlike the CLI's seconds; revisions without it never call it)\n";
 
 /// One run of `self --data DIR --threads T --only NAME --reps 1` in a fresh process: its seconds.
 double cold_run(const std::string& self, const fs::path& data, unsigned threads,
@@ -132,14 +132,16 @@ int main(int argc, char** argv) {
         continue;
       }
       const std::vector<Point> points = bench::read_in_ref_frame(file);
-#ifdef FITCONNECT_HAS_RESERVE_HEAP
-      if (reserve) reserve_heap(points.size());  // no-op once enough heap is free
-#endif
       Options options;
       options.threads = threads;
       double best = 1e300;
       for (int r = 0; r < reps; ++r) {
         const auto start = std::chrono::steady_clock::now();
+        // Timed with the run: it takes the first 2 MB page fault off the run (0.1-0.2 ms). A
+        // no-op once enough heap is free, as in the later warm runs.
+#ifdef FITCONNECT_HAS_RESERVE_HEAP
+        if (reserve) reserve_heap(points.size());
+#endif
         const Result result = reconstruct(points, options);
         const std::chrono::duration<double> took = std::chrono::steady_clock::now() - start;
         best = std::min(best, took.count());
