@@ -1,5 +1,6 @@
 // `fitconnect reconstruct`: read a point file, reconstruct the curves, write them or summarise
 // them.
+#include <chrono>
 #include <cstdio>
 #include <unistd.h>
 #include <iostream>
@@ -107,9 +108,15 @@ int run(const ReconstructArgs& a) {
   if (points.size() > options.max_points)
     throw InvalidInput(a.input + ": " + std::to_string(points.size()) +
                        " points, more than --max-points " + std::to_string(options.max_points));
-  // One run per process: the heap can be readied for it (see reserve_heap(); same results).
+  // One run per process: the heap can be readied for it (see reserve_heap(); same results). It
+  // takes the run's first 2 MB page fault ahead of the run, so its time counts as the run's
+  // (seconds and the prepare phase), as it would without it.
+  const auto reserve_start = std::chrono::steady_clock::now();
   reserve_heap(points.size());
-  const Result result = reconstruct(points, options);
+  const std::chrono::duration<double> reserve_took = std::chrono::steady_clock::now() - reserve_start;
+  Result result = reconstruct(points, options);
+  result.stats.seconds += reserve_took.count();
+  result.stats.phases.prepare += reserve_took.count();
   if (show_progress) std::fprintf(stderr, "\r%*s\r", 40, "");
 
 #if FITCONNECT_CLI_RENDER
