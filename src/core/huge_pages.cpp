@@ -55,7 +55,9 @@ std::size_t reserve_heap(std::size_t points) {
   const std::size_t want = std::min(kCap, (bytes + huge - 1) & ~(huge - 1));
 
   static std::mutex mutex;  // the calls below read and change process-wide malloc state
-  static std::vector<void*> fillers;  // kept reachable: never touched beyond their headers
+  // The fillers stay allocated and reachable to the end (never destroyed, so no leak checker
+  // sees them lost at exit); they are never touched beyond their headers.
+  static auto* const fillers = new std::vector<void*>;
   const std::lock_guard lock(mutex);
   // Enough free heap already (an earlier call): nothing to grow.
   if (mallinfo2().keepcost >= want) return 0;
@@ -89,7 +91,7 @@ std::size_t reserve_heap(std::size_t points) {
   // next allocations start on a huge page. (Advised first: a 4 KB page touched inside a 2 MB
   // range, here the free top's header, keeps that range on 4 KB pages.)
   if (gap > 4096)
-    if (void* filler = std::malloc(gap - 32)) fillers.push_back(filler);
+    if (void* filler = std::malloc(gap - 32)) fillers->push_back(filler);
   return end - begin;
 #else
   (void)points;
