@@ -246,6 +246,30 @@ if(TARGET fitconnect_cli AND TARGET fitconnect_render AND COMMAND fitconnect_cli
     CODE 2 STDERR "unknown layer 'bogus'" CHECK "absent|${R}/l.png")
   fitconnect_cli_test(cli_render_layers_need_render ARGS reconstruct|${R}/small_circle.xy|--layers|points
     CODE 2 STDERR "--render")
+  # The renderer is a plugin: a run without a picture does not load cairo (the dynamic loader's
+  # own log of the files it loads), one with a picture does, and without the plugin a picture
+  # fails before the run, with no output written.
+  add_test(NAME cli_run_without_picture_loads_no_cairo
+    COMMAND sh -c "LD_DEBUG=files \"$0\" reconstruct \"$1\" --method hnn-crust -o \"$2\" 2>&1 >/dev/null"
+            $<TARGET_FILE:fitconnect_cli> ${R}/small_circle.xy ${R}/nocairo.json)
+  set_tests_properties(cli_run_without_picture_loads_no_cairo PROPERTIES
+    FIXTURES_REQUIRED cli_inputs FAIL_REGULAR_EXPRESSION "libcairo"
+    PASS_REGULAR_EXPRESSION "file=libc\\.so\\.6")
+  add_test(NAME cli_run_with_picture_loads_cairo
+    COMMAND sh -c "LD_DEBUG=files \"$0\" reconstruct \"$1\" --method hnn-crust -o \"$2\" --render \"$3\" 2>&1 >/dev/null"
+            $<TARGET_FILE:fitconnect_cli> ${R}/small_circle.xy ${R}/cairo.json ${R}/cairo.png)
+  set_tests_properties(cli_run_with_picture_loads_cairo PROPERTIES
+    FIXTURES_REQUIRED cli_inputs PASS_REGULAR_EXPRESSION "file=.*fitconnect-render\\.so.*file=libcairo")
+  fitconnect_cli_test(cli_render_missing_plugin
+    ARGS reconstruct|${R}/small_circle.xy|--method|hnn-crust|-o|${R}/noplugin.json|--render|${R}/noplugin.png
+    CODE 2 STDERR "renderer plugin fitconnect-render.so, which could not be loaded.*no_such_plugin.so"
+    CHECK "absent|${R}/noplugin.json")
+  fitconnect_cli_test(cli_render_command_missing_plugin
+    ARGS render|${R}/pic.json|--input|${R}/small_circle.xy|-o|${R}/noplugin2.png
+    CODE 2 STDERR "renderer plugin fitconnect-render.so" REQUIRES cli_render_json
+    CHECK "absent|${R}/noplugin2.png")
+  set_tests_properties(cli_render_missing_plugin cli_render_command_missing_plugin PROPERTIES
+    ENVIRONMENT "FITCONNECT_RENDER_PLUGIN=${R}/no_such_plugin.so")
 endif()
 fitconnect_add_test(fitconnect_test fitconnect_test.cpp)
 fitconnect_add_test(fitconnect_data_test fitconnect_data_test.cpp)

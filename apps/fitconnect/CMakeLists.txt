@@ -8,10 +8,27 @@ add_executable(fitconnect_cli
 set_target_properties(fitconnect_cli PROPERTIES OUTPUT_NAME fitconnect
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(fitconnect_cli PRIVATE fitconnect CLI11::CLI11 fitconnect_warnings)
-# Pictures (`render`, `reconstruct --render`) when the cairo renderer is built.
-if(TARGET fitconnect_render)
-  target_sources(fitconnect_cli PRIVATE cmd_render.cpp)
-  target_link_libraries(fitconnect_cli PRIVATE fitconnect_render nlohmann_json::nlohmann_json)
-  target_compile_definitions(fitconnect_cli PRIVATE FITCONNECT_CLI_RENDER=1)
-endif()
 install(TARGETS fitconnect_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# Pictures (`render`, `reconstruct --render`) when the cairo renderer is built. The program links
+# only the renderer's options; the drawing is a plugin it loads when it draws (renderer.h), so that
+# runs without a picture do not load cairo and its libraries.
+if(TARGET fitconnect_render)
+  file(RELATIVE_PATH _fitconnect_plugin_dir "${CMAKE_INSTALL_FULL_BINDIR}"
+       "${CMAKE_INSTALL_FULL_LIBDIR}/fitconnect")
+  target_sources(fitconnect_cli PRIVATE cmd_render.cpp renderer.cpp)
+  target_link_libraries(fitconnect_cli PRIVATE fitconnect_render_options nlohmann_json::nlohmann_json
+                        ${CMAKE_DL_LIBS})
+  target_compile_definitions(fitconnect_cli PRIVATE FITCONNECT_CLI_RENDER=1
+                             "FITCONNECT_PLUGIN_DIR=\"${_fitconnect_plugin_dir}\"")
+
+  add_library(fitconnect_render_plugin MODULE render_plugin.cpp)
+  set_target_properties(fitconnect_render_plugin PROPERTIES
+    OUTPUT_NAME fitconnect-render PREFIX "" SUFFIX ".so"
+    LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}  # beside the program in the build tree
+    CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  target_link_libraries(fitconnect_render_plugin PRIVATE fitconnect_render fitconnect_warnings)
+  # The library's code inside the plugin stays the plugin's own (not exported, not interposed).
+  target_link_options(fitconnect_render_plugin PRIVATE -Wl,--exclude-libs,ALL)
+  add_dependencies(fitconnect_cli fitconnect_render_plugin)
+  install(TARGETS fitconnect_render_plugin LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/fitconnect)
+endif()

@@ -12,6 +12,7 @@
 #include "fitconnect/io.h"
 #if FITCONNECT_CLI_RENDER
 #include "picture.h"
+#include "renderer.h"
 #endif
 
 namespace fitconnect::cli {
@@ -100,6 +101,7 @@ int run(const ReconstructArgs& a) {
   std::optional<RenderOptions> picture;  // checked before the run, like the output format
   if (!a.render.empty()) {
     image_format_from_path(a.render);
+    load_renderer();  // a missing renderer fails before the run and before any output
     picture = picture_options(a.picture, std::filesystem::path(a.input).filename().string());
   }
 #endif
@@ -120,7 +122,7 @@ int run(const ReconstructArgs& a) {
   if (show_progress) std::fprintf(stderr, "\r%*s\r", 40, "");
 
 #if FITCONNECT_CLI_RENDER
-  if (picture) render(a.render, points, result, *picture);
+  if (picture) draw_picture(a.render, points, result, *picture);
 #endif
   if (format) {
     write_result(a.output, result, points, *format, WriteOptions{.details = a.details});

@@ -9,6 +9,7 @@
 #include "fitconnect/io.h"
 #include "fitconnect/render.h"
 #include "picture.h"
+#include "renderer.h"
 
 namespace fitconnect::cli {
 namespace {
@@ -119,11 +120,12 @@ Action add_render_command(CLI::App& app) {
     std::filesystem::path out = a.output;
     if (out.empty()) out = std::filesystem::path(a.result).replace_extension(".png");
     image_format_from_path(out);  // an unknown extension fails before any reading
+    load_renderer();              // and so does a missing renderer
     RenderOptions options = picture_options(a.picture, std::filesystem::path(a.input).filename().string());
     if (!a.truth.empty()) read_truth(a.truth, options);
     const std::vector<Point> points = read_points(a.input);
     const Result result = read_result_json(a.result);
-    render(out, points, result, options);
+    draw_picture(out, points, result, options);
     if (!a.quiet) std::cout << "wrote " << out.string() << '\n';
     return kExitOk;
   };

@@ -1,5 +1,5 @@
 // The cairo renderer: one drawing routine (draw_scene) for every output format; the formats differ
-// only in the cairo surface they draw on.
+// only in the cairo surface they draw on. The options and names without cairo: options.cpp.
 #include <cairo-pdf.h>
 #include <cairo-svg.h>
 #include <cairo.h>
@@ -550,11 +550,6 @@ void draw_scene(cairo_t* cr, const Scene& s) {
   check(cairo_status(cr), "drawing");
 }
 
-std::string lower(std::string t) {
-  for (char& ch : t) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-  return t;
-}
-
 }  // namespace
 
 Rgb curve_color(const Result& result, std::size_t curve, CurveColoring coloring) {
@@ -690,15 +685,6 @@ std::string render_to_string(std::span<const Point> input, const Result& result,
   return bytes;
 }
 
-ImageFormat image_format_from_path(const std::filesystem::path& path) {
-  const std::string ext = lower(path.extension().string());
-  if (ext == ".png") return ImageFormat::png;
-  if (ext == ".svg") return ImageFormat::svg;
-  if (ext == ".pdf") return ImageFormat::pdf;
-  throw InvalidInput(path.string() + ": unknown picture extension '" + ext +
-                     "' (use .png, .svg or .pdf)");
-}
-
 void render(const std::filesystem::path& path, std::span<const Point> input, const Result& result,
             const RenderOptions& options) {
   const std::string bytes = render_to_string(input, result, image_format_from_path(path), options);
@@ -726,61 +712,6 @@ void render(const std::filesystem::path& path, std::span<const Point> input, con
     std::filesystem::remove(tmp, ignored);
     throw IoError(path.string() + ": cannot write the file: " + ec.message());
   }
-}
-
-namespace {
-struct LayerName {
-  const char* name;
-  bool Layers::*field;
-};
-constexpr std::array<LayerName, 9> kLayerNames{{{"points", &Layers::points},
-                                                {"curves", &Layers::curves},
-                                                {"vertices", &Layers::vertices},
-                                                {"fits", &Layers::fits},
-                                                {"noise", &Layers::noise},
-                                                {"features", &Layers::features},
-                                                {"truth", &Layers::truth},
-                                                {"legend", &Layers::legend},
-                                                {"caption", &Layers::caption}}};
-}  // namespace
-
-Layers parse_layers(const std::string& text) {
-  Layers out;
-  for (const LayerName& l : kLayerNames) out.*l.field = false;
-  std::stringstream in(text);
-  std::string item;
-  bool any = false;
-  while (std::getline(in, item, ',')) {
-    const auto b = item.find_first_not_of(" \t"), e = item.find_last_not_of(" \t");
-    item = b == std::string::npos ? "" : lower(item.substr(b, e - b + 1));
-    if (item.empty()) continue;
-    any = true;
-    if (item == "all") {
-      for (const LayerName& l : kLayerNames) out.*l.field = true;
-      continue;
-    }
-    if (item == "default") {
-      const Layers d;
-      for (const LayerName& l : kLayerNames) out.*l.field = out.*l.field || d.*l.field;
-      continue;
-    }
-    const auto it = std::find_if(kLayerNames.begin(), kLayerNames.end(),
-                                 [&](const LayerName& l) { return item == l.name; });
-    if (it == kLayerNames.end())
-      throw InvalidInput("unknown layer '" + item + "' (layers: " + layer_names() + ")");
-    out.*it->field = true;
-  }
-  if (!any) throw InvalidInput("empty layer list (layers: " + layer_names() + ")");
-  return out;
-}
-
-std::string layer_names() {
-  std::string t;
-  for (const LayerName& l : kLayerNames) {
-    if (!t.empty()) t += ',';
-    t += l.name;
-  }
-  return t + ",all,default";
 }
 
 }  // namespace fitconnect
