@@ -41,7 +41,7 @@ constexpr const char* kUsage =
     "  --cold       each run in a fresh process (this program run again for the one file); the\n"
     "               median of the R runs is printed\n"
     "  --no-reserve-heap  do not call reserve_heap() before each run, as the CLI does (timed with\n"
-    "               the run, unlike the CLI's seconds; revisions without it never call it)\n";
+    "               the run, as in the CLI's seconds; revisions without it never call it)\n";
 
 /// One run of `self --data DIR --threads T --only NAME --reps 1` in a fresh process: its seconds.
 double cold_run(const std::string& self, const fs::path& data, unsigned threads,
