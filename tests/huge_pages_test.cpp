@@ -5,15 +5,18 @@
 // once, advises the growth and leaves the next allocations on it; results do not change.
 #include <gtest/gtest.h>
 #if defined(__GLIBC__)
+#include <sys/mman.h>
 #include <unistd.h>
 #endif
 
+#include <chrono>
 #include <cstdint>
 #include <fstream>
 #include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include "core/huge_pages.h"
 #include "fitconnect/fitconnect.h"
@@ -127,6 +130,58 @@ TEST(ReserveHeap, GrowsTheHeapOnceOnHugePagesAndTheNextAllocationsLieThere) {
     }
   }
   EXPECT_EQ(heap_end(), end);
+}
+
+/// Whether the 4 KB page holding address a is resident (mincore); nullopt where unknown.
+std::optional<bool> resident(const void* a) {
+#if defined(__GLIBC__)
+  const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
+  auto* const at = reinterpret_cast<void*>(reinterpret_cast<std::uintptr_t>(a) & ~(page - 1));
+  unsigned char in = 0;
+  if (mincore(at, page, &in) != 0) return std::nullopt;
+  return (in & 1) != 0;
+#else
+  (void)a;
+  return std::nullopt;
+#endif
+}
+
+TEST(ReserveHeap, FromTwoHundredThousandSamplesTheFirstPartIsFaultedInAheadOfUse) {
+  const auto mode = thp_mode();
+  if (!kGlibcMalloc || !mode || *mode == "never")
+    GTEST_SKIP() << "needs glibc's malloc and transparent huge pages";
+  const std::size_t points = 300'000;  // 293 MB + 16 MB reserved; the first 120 MB faulted in
+  ASSERT_GT(reserve_heap(points), std::size_t{200} << 20);
+  // The next block lies at the start of the reservation; nothing here writes to it.
+  std::unique_ptr<char[]> block(new char[std::size_t{8} << 20]);
+  const char* const first = block.get() + (std::size_t{4} << 20);
+  const char* const last = block.get() + (std::size_t{112} << 20);  // heap, beyond the block
+  const auto* const untouched = static_cast<const char*>(heap_end()) - (std::size_t{8} << 20);
+  if (!resident(first).has_value()) GTEST_SKIP() << "mincore() does not answer here";
+  // The helper runs at idle priority: give it time on a busy machine.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (!(resident(first).value_or(false) && resident(last).value_or(false)) &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_TRUE(resident(first).value_or(false)) << "the reserved heap was not faulted in";
+  EXPECT_TRUE(resident(last).value_or(false)) << "the reserved heap was not faulted in";
+  // Only about 400 bytes per sample: once the helper had time to go on, the end of the
+  // reservation is still untouched.
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  EXPECT_FALSE(resident(untouched).value_or(true));
+}
+
+TEST(ReserveHeap, BelowTwoHundredThousandSamplesNothingIsFaultedIn) {
+  const auto mode = thp_mode();
+  if (!kGlibcMalloc || !mode || *mode == "never")
+    GTEST_SKIP() << "needs glibc's malloc and transparent huge pages";
+  ASSERT_GT(reserve_heap(150'000), std::size_t{100} << 20);
+  std::unique_ptr<char[]> block(new char[std::size_t{8} << 20]);
+  const char* const inside = block.get() + (std::size_t{4} << 20);
+  if (!resident(inside).has_value()) GTEST_SKIP() << "mincore() does not answer here";
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_FALSE(resident(inside).value_or(true));
+  EXPECT_FALSE(resident(block.get() + (std::size_t{60} << 20)).value_or(true));
 }
 
 TEST(ReserveHeap, ResultsAreTheSameWithAndWithout) {

@@ -29,7 +29,9 @@ Result reconstruct(std::span<const Point> points, const Options& options = {});
 /// at least 16 MB, at most 1 GB of address space) and that part is backed by 2 MB pages: on a
 /// virtual machine each fresh 4 KB page otherwise costs a page fault of several microseconds,
 /// 10 % of a run on the paper's larger files and up to a third at 10^4-10^5 samples
-/// (docs/performance.md, seventeenth round). Results are the same with or without it. Lasting:
+/// (docs/performance.md, seventeenth round). From 200,000 samples a thread of idle priority then
+/// faults in the first ~400 bytes per sample of that heap ahead of the run, using only time no
+/// other thread wants (eighteenth round). Results are the same with or without it. Lasting:
 /// glibc then serves blocks up to 32 MB from the heap and keeps freed memory for reuse instead of
 /// returning it to the system, which is why reconstruct() does not do it for you; the command-line
 /// tool does. Call it from the main thread (other threads allocate from arenas of their own).

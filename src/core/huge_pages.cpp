@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <cstdlib>
 #include <mutex>
+#include <system_error>
+#include <thread>
 #include <vector>
 
 #include "fitconnect/fitconnect.h"
@@ -14,6 +16,8 @@
 #endif
 #if defined(__linux__) && defined(__GLIBC__) && defined(MADV_HUGEPAGE)
 #include <malloc.h>
+#include <pthread.h>
+#include <sched.h>
 #include <unistd.h>
 #define FITCONNECT_RESERVE_HEAP 1
 #endif
@@ -37,6 +41,34 @@ void advise_huge_pages(const void* p, std::size_t bytes) {
 }  // namespace fitconnect::detail
 
 namespace fitconnect {
+
+#if FITCONNECT_RESERVE_HEAP && defined(MADV_POPULATE_WRITE)
+namespace {
+
+/// Faults in [begin, end) one 2 MB page at a time on a thread of idle priority, so that the run
+/// finds its memory ready. On this kind of virtual machine the first write to memory the host
+/// has not yet backed costs about 1.4 ms per MB even on huge pages (0.06 ms on memory it has),
+/// 0.5 s of a 10^6-sample run on one core while the other is mostly idle (docs/performance.md,
+/// eighteenth round). MADV_POPULATE_WRITE maps the pages as a write would but writes nothing,
+/// so it may run alongside the allocations that use the same pages; SCHED_IDLE lets it take only
+/// time no other thread of the machine wants. Best effort: stops at the first refusal.
+void populate_in_background(std::uintptr_t begin, std::uintptr_t end) {
+  constexpr std::uintptr_t huge = std::uintptr_t{2} << 20;
+  try {
+    std::thread([begin, end, huge] {
+      sched_param idle{};
+      (void)pthread_setschedparam(pthread_self(), SCHED_IDLE, &idle);
+      for (auto p = begin; p < end; p += huge)
+        if (madvise(reinterpret_cast<void*>(p), std::min(huge, end - p), MADV_POPULATE_WRITE) != 0)
+          return;
+    }).detach();
+  } catch (const std::system_error&) {
+    // No thread to be had: the run faults the pages in itself, as without this.
+  }
+}
+
+}  // namespace
+#endif
 
 std::size_t reserve_heap(std::size_t points) {
 #if FITCONNECT_RESERVE_HEAP
@@ -92,6 +124,15 @@ std::size_t reserve_heap(std::size_t points) {
   // range, here the free top's header, keeps that range on 4 KB pages.)
   if (gap > 4096)
     if (void* filler = std::malloc(gap - 32)) fillers->push_back(filler);
+#if defined(MADV_POPULATE_WRITE)
+  // From 200,000 samples the first ~400 bytes per sample of the growth (a 10^6-sample run peaks
+  // at 388-440) are faulted in ahead of use; below, the run reaches its memory before such a
+  // thread gets far (measured: 10^5 samples no faster, 3 * 10^5 2-3 %, 10^6 10 %).
+  constexpr std::size_t kPopulateFrom = 200'000, kPopulateBytesPerPoint = 400;
+  if (points >= kPopulateFrom)
+    populate_in_background(
+        begin, begin + std::min(end - begin, (points * kPopulateBytesPerPoint + huge - 1) & ~(huge - 1)));
+#endif
   return end - begin;
 #else
   (void)points;
