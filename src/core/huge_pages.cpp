@@ -1,6 +1,7 @@
 #include "core/huge_pages.h"
 
 #include <algorithm>
+#include <atomic>
 #include <climits>
 #include <cstdint>
 #include <cstdlib>
@@ -24,12 +25,23 @@
 
 namespace fitconnect::detail {
 
+namespace {
+/// The 2 MB pages reserve_heap() advised, [begin, end); both 0 until it has.
+std::atomic<std::uintptr_t> advised_heap_begin{0}, advised_heap_end{0};
+}  // namespace
+
 void advise_huge_pages(const void* p, std::size_t bytes) {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
   if (p == nullptr || bytes < kHugePageMinBytes) return;
   constexpr std::uintptr_t huge = std::uintptr_t{2} << 20;
   const auto begin = (reinterpret_cast<std::uintptr_t>(p) + huge - 1) & ~(huge - 1);
   const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(huge - 1);
+  // Inside the reserved heap the advice is given already. madvise(MADV_HUGEPAGE) takes the
+  // process's memory map for writing, so it would also wait for the background population's
+  // current page (up to ~3 ms): at 10^6 samples the prepare phase took 90-140 ms instead of 45.
+  if (begin >= advised_heap_begin.load(std::memory_order_relaxed) &&
+      end <= advised_heap_end.load(std::memory_order_relaxed))
+    return;
   if (end > begin)  // the result is ignored: without huge pages the memory works as before
     (void)madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
 #else
@@ -119,6 +131,8 @@ std::size_t reserve_heap(std::size_t points) {
   // leave everything else as it is.
   if (!grown) return 0;
   if (madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE) != 0) return 0;
+  detail::advised_heap_begin.store(begin, std::memory_order_relaxed);
+  detail::advised_heap_end.store(end, std::memory_order_relaxed);
   // Fill the gap below the first advised page with a block that stays allocated, so that the
   // next allocations start on a huge page. (Advised first: a 4 KB page touched inside a 2 MB
   // range, here the free top's header, keeps that range on 4 KB pages.)

@@ -16,8 +16,8 @@ namespace fitconnect::detail {
 inline constexpr std::size_t kHugePageMinBytes = std::size_t{2} << 20;
 
 /// Asks the kernel to back the whole 2 MB pages inside [p, p + bytes) with huge pages. Advice
-/// only: it takes effect for pages not yet touched, does nothing below kHugePageMinBytes or off
-/// Linux, and never fails.
+/// only: it takes effect for pages not yet touched, does nothing below kHugePageMinBytes, off
+/// Linux, or inside the heap reserve_heap() advised already, and never fails.
 void advise_huge_pages(const void* p, std::size_t bytes);
 
 /// std::vector<T>(n, fill...) whose buffer, when it is large, is advised before it is filled.
