@@ -251,7 +251,9 @@ def reserve_heap(points: int) -> int:
     On Linux with glibc it grows the heap now by about 1 KB per sample (16 MB to 1 GB of address
     space) and asks for that part to be backed by 2 MB pages, which saves the page faults of fresh
     4 KB pages: about 10 % of a run on the paper's larger files, up to a third at 10^4 to 10^5
-    samples on a virtual machine. Results are the same with or without it. Lasting: glibc then
+    samples on a virtual machine. From 200,000 samples a thread of idle priority then faults in
+    the first ~400 bytes per sample of it ahead of the run (about 7-9 % at 10^6 samples). Results
+    are the same with or without it. Lasting: glibc then
     serves blocks up to 32 MB (NumPy arrays too) from the heap and keeps freed memory for reuse
     instead of returning it to the system, so call it in programs that mostly reconstruct, once,
     from the main thread. Below 256 samples, and on other systems, it does nothing.
