@@ -146,6 +146,45 @@ std::optional<bool> resident(const void* a) {
 #endif
 }
 
+TEST(HugePages, FaultInParallelMapsTheWholeRangeWithoutWritingIt) {
+#if defined(__GLIBC__) && defined(MADV_POPULATE_WRITE)
+  if (std::thread::hardware_concurrency() < 2) GTEST_SKIP() << "needs two cores";
+  const std::size_t bytes = kFaultInParallelBytes + (std::size_t{3} << 20);
+  void* const map = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  ASSERT_NE(map, MAP_FAILED);
+  auto* const p = static_cast<char*>(map);
+  if (!resident(p).has_value()) GTEST_SKIP() << "mincore() does not answer here";
+  ASSERT_FALSE(*resident(p + bytes / 2));
+  // Too small: left alone.
+  fault_in_parallel(p, kFaultInParallelBytes - 4096);
+  EXPECT_FALSE(*resident(p)) << "below kFaultInParallelBytes nothing is faulted in";
+  fault_in_parallel(p, bytes);
+  const long page = sysconf(_SC_PAGESIZE);
+  std::size_t missing = 0;
+  for (std::size_t at = 0; at < bytes; at += static_cast<std::size_t>(page))
+    if (!*resident(p + at)) ++missing;
+  EXPECT_EQ(missing, 0u) << "of " << bytes / static_cast<std::size_t>(page) << " pages";
+  // Mapped, not written: the memory still reads as zeros.
+  for (std::size_t at = 0; at < bytes; at += 4096) ASSERT_EQ(p[at], 0) << at;
+  munmap(map, bytes);
+#else
+  GTEST_SKIP() << "needs Linux's MADV_POPULATE_WRITE";
+#endif
+}
+
+TEST(HugePages, LargeVectorsFromSixteenMegabytesAreFaultedInBeforeTheyAreFilled) {
+  // Behaviour seen from outside: the same contents as std::vector, at every size around the
+  // threshold.
+  for (const std::size_t n : {kFaultInParallelBytes / 8 - 1, kFaultInParallelBytes / 8,
+                              kFaultInParallelBytes / 8 + 12345}) {
+    const auto v = large_vector<std::uint64_t>(n, std::uint64_t{0x0123456789abcdef});
+    ASSERT_EQ(v.size(), n);
+    std::size_t wrong = 0;
+    for (const std::uint64_t x : v) wrong += x != 0x0123456789abcdef;
+    EXPECT_EQ(wrong, 0u) << n;
+  }
+}
+
 TEST(ReserveHeap, FromTwoHundredThousandSamplesTheFirstPartIsFaultedInAheadOfUse) {
   const auto mode = thp_mode();
   if (!kGlibcMalloc || !mode || *mode == "never")

@@ -10,10 +10,12 @@
 #include <thread>
 #include <vector>
 
+#include "core/parallel.h"
 #include "fitconnect/fitconnect.h"
 
 #if defined(__linux__)
 #include <sys/mman.h>
+#include <unistd.h>
 #endif
 #if defined(__linux__) && defined(__GLIBC__) && defined(MADV_HUGEPAGE)
 #include <malloc.h>
@@ -44,6 +46,36 @@ void advise_huge_pages(const void* p, std::size_t bytes) {
     return;
   if (end > begin)  // the result is ignored: without huge pages the memory works as before
     (void)madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#else
+  (void)p;
+  (void)bytes;
+#endif
+}
+
+void fault_in_parallel(void* p, std::size_t bytes) {
+#if defined(__linux__) && defined(MADV_POPULATE_WRITE)
+  if (p == nullptr || bytes < kFaultInParallelBytes || resolve_threads(0) < 2) return;
+  const long page_size = sysconf(_SC_PAGESIZE);
+  if (page_size <= 0) return;
+  const auto page = static_cast<std::uintptr_t>(page_size);
+  const auto begin = (reinterpret_cast<std::uintptr_t>(p) + page - 1) & ~(page - 1);
+  const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(page - 1);
+  // Split on a 2 MB boundary, so that no huge page is faulted from both sides.
+  constexpr std::uintptr_t huge = std::uintptr_t{2} << 20;
+  const auto middle = std::clamp((begin + (end - begin) / 2) & ~(huge - 1), begin, end);
+  auto populate = [](std::uintptr_t from, std::uintptr_t to) {
+    if (to > from) (void)madvise(reinterpret_cast<void*>(from), to - from, MADV_POPULATE_WRITE);
+  };
+  try {
+    std::thread other([&populate, middle, end, cpu = current_cpu()] {
+      leave_cpu(cpu);
+      populate(middle, end);
+    });
+    populate(begin, middle);
+    other.join();
+  } catch (const std::system_error&) {
+    // No thread to be had: the fill faults the pages in, as without this.
+  }
 #else
   (void)p;
   (void)bytes;

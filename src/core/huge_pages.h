@@ -20,13 +20,25 @@ inline constexpr std::size_t kHugePageMinBytes = std::size_t{2} << 20;
 /// Linux, or inside the heap reserve_heap() advised already, and never fails.
 void advise_huge_pages(const void* p, std::size_t bytes);
 
-/// std::vector<T>(n, fill...) whose buffer, when it is large, is advised before it is filled.
+/// Buffers from this size are faulted in on two cores before they are filled.
+inline constexpr std::size_t kFaultInParallelBytes = std::size_t{16} << 20;
+
+/// Maps the pages of [p, p + bytes) as a write would, without writing, half of them on a second
+/// thread, so that the caller's fill finds them mapped: a fresh 2 MB page costs up to ~3 ms on
+/// this kind of virtual machine (docs/performance.md, eighteenth round), and the two vCPUs take
+/// their faults side by side. Best effort: does nothing below kFaultInParallelBytes, on one core,
+/// without a thread to be had, or off Linux.
+void fault_in_parallel(void* p, std::size_t bytes);
+
+/// std::vector<T>(n, fill...) whose buffer, when it is large, is advised before it is filled (and,
+/// from kFaultInParallelBytes, faulted in on two cores).
 template <class T, class... Fill>
 std::vector<T> large_vector(std::size_t n, const Fill&... fill) {
   std::vector<T> v;
   if (n >= kHugePageMinBytes / sizeof(T)) {
     v.reserve(n);
     advise_huge_pages(v.data(), n * sizeof(T));
+    fault_in_parallel(v.data(), n * sizeof(T));
   }
   v.resize(n, fill...);
   return v;
