@@ -167,6 +167,17 @@ TEST(HugePages, FaultInParallelMapsTheWholeRangeWithoutWritingIt) {
   // Mapped, not written: the memory still reads as zeros.
   for (std::size_t at = 0; at < bytes; at += 4096) ASSERT_EQ(p[at], 0) << at;
   munmap(map, bytes);
+  // One thread asked (reconstruct() with Options::threads = 1): nothing is done.
+  void* const again = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  ASSERT_NE(again, MAP_FAILED);
+  {
+    const ParallelFaultsScope one_thread(false);
+    fault_in_parallel(again, bytes);
+    EXPECT_FALSE(*resident(static_cast<char*>(again) + bytes / 2)) << "one thread was asked";
+  }
+  fault_in_parallel(again, bytes);  // the scope has ended
+  EXPECT_TRUE(*resident(static_cast<char*>(again) + bytes / 2));
+  munmap(again, bytes);
 #else
   GTEST_SKIP() << "needs Linux's MADV_POPULATE_WRITE";
 #endif

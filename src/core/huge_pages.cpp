@@ -52,9 +52,20 @@ void advise_huge_pages(const void* p, std::size_t bytes) {
 #endif
 }
 
+namespace {
+thread_local bool parallel_faults_allowed = true;
+}  // namespace
+
+ParallelFaultsScope::ParallelFaultsScope(bool allowed) : previous_(parallel_faults_allowed) {
+  parallel_faults_allowed = allowed;
+}
+ParallelFaultsScope::~ParallelFaultsScope() { parallel_faults_allowed = previous_; }
+
 void fault_in_parallel(void* p, std::size_t bytes) {
 #if defined(__linux__) && defined(MADV_POPULATE_WRITE)
-  if (p == nullptr || bytes < kFaultInParallelBytes || resolve_threads(0) < 2) return;
+  if (p == nullptr || bytes < kFaultInParallelBytes || !parallel_faults_allowed ||
+      resolve_threads(0) < 2)
+    return;
   const long page_size = sysconf(_SC_PAGESIZE);
   if (page_size <= 0) return;
   const auto page = static_cast<std::uintptr_t>(page_size);

@@ -27,8 +27,21 @@ inline constexpr std::size_t kFaultInParallelBytes = std::size_t{16} << 20;
 /// thread, so that the caller's fill finds them mapped: a fresh 2 MB page costs up to ~3 ms on
 /// this kind of virtual machine (docs/performance.md, eighteenth round), and the two vCPUs take
 /// their faults side by side. Best effort: does nothing below kFaultInParallelBytes, on one core,
-/// without a thread to be had, or off Linux.
+/// inside a ParallelFaultsScope(false), without a thread to be had, or off Linux.
 void fault_in_parallel(void* p, std::size_t bytes);
+
+/// While it lives, fault_in_parallel() on this thread may use a second thread or not:
+/// reconstruct() holds one from Options::threads, so that one thread asked means one thread.
+class ParallelFaultsScope {
+ public:
+  explicit ParallelFaultsScope(bool allowed);
+  ~ParallelFaultsScope();
+  ParallelFaultsScope(const ParallelFaultsScope&) = delete;
+  ParallelFaultsScope& operator=(const ParallelFaultsScope&) = delete;
+
+ private:
+  bool previous_;
+};
 
 /// std::vector<T>(n, fill...) whose buffer, when it is large, is advised before it is filled (and,
 /// from kFaultInParallelBytes, faulted in on two cores).

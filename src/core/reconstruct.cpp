@@ -180,6 +180,8 @@ Result reconstruct(std::span<const Point> input, const Options& options) {
   const auto start = Clock::now();
   auto t = start;
   validate_input(input, options.max_points);
+  // One thread asked means one thread, also for faulting in large buffers (huge_pages.h).
+  const ParallelFaultsScope faults(resolve_threads(options.threads) > 1);
   const WorkSet work = make_work_set(input);
   // Internally the samples are numbered along a space-filling curve (memory locality only; the
   // results are those of the work set's order, see spatial_order.h).
