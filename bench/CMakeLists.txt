@@ -46,6 +46,17 @@ add_executable(file_times file_times.cpp)
 target_compile_definitions(file_times PRIVATE FITCONNECT_DATA_DIR="${FITCONNECT_DATA_DIR}")
 target_link_libraries(file_times PRIVATE fitconnect fitconnect_warnings)
 
+# machine_state: the cache-line round trip between the two CPUs and their slowdown when both
+# compute, to label timings with the state of this VM (docs/performance.md, twentieth round).
+add_executable(machine_state machine_state.cpp)
+target_link_libraries(machine_state PRIVATE fitconnect fitconnect_warnings)
+if(FITCONNECT_BUILD_TESTS)
+  # Smoke test: it runs and prints its line (one CPU: says so), not a figure.
+  add_test(NAME bench_machine_state_smoke COMMAND machine_state)
+  set_tests_properties(bench_machine_state_smoke PROPERTIES TIMEOUT 60
+    PASS_REGULAR_EXPRESSION "machine_state: (cache-line round trip CPU 0-1 -?[0-9]+ ns, both CPUs busy [0-9.]+x slower|one CPU)")
+endif()
+
 # paper_tables: the paper's Table 1, Table 2 and a Fig. 14/15-style ε sweep on the shared data,
 # REF's figures beside ours, as Markdown (docs/toolkit.md). Run by hand, not by ctest.
 add_executable(paper_tables paper_tables.cpp)

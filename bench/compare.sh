@@ -23,6 +23,8 @@
 # swapped every round; prints each side's best and B/A per file and the geometric mean. With
 # --cold every run is a fresh process, as the CLI run once per file is (each round gives the
 # median of its R runs, the table the median of the rounds).
+# Timed runs (all but --outputs) print the state of the two CPUs before and after
+# (build/bench/machine_state): compare only runs whose two lines agree.
 set -euo pipefail
 if (($# < 2)); then
   { sed -n '2,5p' "$0"; grep '^#   bench/compare.sh REV_A REV_B --' "$0"; } | sed 's/^# \{0,1\}//'
@@ -81,6 +83,15 @@ build_rev() {
 BIN_A=$(build_rev "$REV_A")
 BIN_B=$(build_rev "$REV_B")
 
+# state WHEN: a line on how the two CPUs relate at the start and at the end of a timed run
+# (bench/machine_state.cpp, from this checkout's build): on this VM the same pair of builds can
+# run 25 % slower half an hour later, and a comparison that straddles a change is not one.
+state() {
+  local tool="$ROOT/build/bench/machine_state"
+  if [[ -x "$tool" ]]; then echo "compare: $1: $("$tool")"
+  else echo "compare: $1: (build/bench/machine_state not built: no machine state)"; fi
+}
+
 # --files: warm times of the shared data files, the two builds alternating.
 if [[ " $* " == *" --files "* ]]; then
   ROUNDS=5
@@ -94,7 +105,8 @@ if [[ " $* " == *" --files "* ]]; then
       *) echo "compare: --files takes only --rounds, --reps, --threads, --only and --cold, not '$1'" >&2; exit 2 ;;
     esac
   done
-  exec python3 - "$REV_A" "$(dirname "$BIN_A")/file_times" "$REV_B" "$(dirname "$BIN_B")/file_times" \
+  state before
+  python3 - "$REV_A" "$(dirname "$BIN_A")/file_times" "$REV_B" "$(dirname "$BIN_B")/file_times" \
     "$ROUNDS" "${TIME_ARGS[@]}" <<'PY'
 import math, statistics, subprocess, sys
 rev_a, bin_a, rev_b, bin_b, rounds, *args = sys.argv[1:]
@@ -127,6 +139,8 @@ for name in order:
     print(f"| {name} | {a * 1e3:.4g} | {b * 1e3:.4g} | {b / a:.3f} |")
 print(f"\ngeometric mean of B/A over {len(logs)} files: {math.exp(sum(logs) / len(logs)):.3f}")
 PY
+  state after
+  exit 0
 fi
 
 # --outputs: the same results? (one run each; the fingerprints, not the times)
@@ -150,7 +164,8 @@ if [[ " $* " == *" --outputs "* ]]; then
   diff <(echo "$OUT_A") <(echo "$OUT_B") || true
   exit 1
 fi
-exec python3 - "$REV_A" "$BIN_A" "$REV_B" "$BIN_B" "$@" <<'EOF'
+state before
+python3 - "$REV_A" "$BIN_A" "$REV_B" "$BIN_B" "$@" <<'EOF'
 import json, math, subprocess, sys
 
 rev_a, bin_a, rev_b, bin_b, *args = sys.argv[1:]
@@ -222,3 +237,4 @@ for case in opts["--case"].split(","):
         if max(ta, tb) > budget:
             skip = f"skipped (previous size took {max(ta, tb):.0f} s)"
 EOF
+state after
