@@ -141,7 +141,7 @@ void PassFits::start_pass(ConnectState& st) {
     return;
   }
   // The maps from samples to jobs are made with the first plan: most large inputs never plan one
-  // (no fit reaches 256 points on a curve with little noise), and at 10^6 samples each is 4 MB.
+  // (no fit of the noise-free circle reaches 32 points), and at 10^6 samples each is 4 MB.
   for (Plan* plan : {&now_, &next_, &last_})
     if (plan->of.empty()) plan->of = large_vector<std::uint32_t>(samples_, kNone);
   st.pending->pending_in_order(order_);

@@ -44,14 +44,16 @@ class PassFits {
   /// Fits smaller than `min_size` points are left to the visit.
   PassFits(const ConnectState& st, std::size_t min_size, Mode mode = Mode::helper_thread);
   /// With the measured threshold for st's size, min_size_for() (docs/performance.md, third,
-  /// eighth and tenth rounds).
+  /// eighth, tenth and twentieth rounds).
   explicit PassFits(const ConnectState& st);
-  /// From 256 points the open ends and outliers gain (spiral with outliers 10^5: 0.56× the time
-  /// of 1,024, 512 0.75×); on inputs of one tile (the paper's files) fits from 16 points gain too
-  /// (BUNNY 0.89×, fig10c 0.86×), while on the noise-free circle of 10^6 planning its many small
-  /// fits cost 0.7 s more than they saved.
+  /// On inputs of one tile (the paper's files) fits from 16 points (BUNNY 0.89×, fig10c 0.86× the
+  /// time of 256; from 4 or 8 the paper's files gain a few % more but noisy circles of 1,000 to
+  /// 8,000 samples lose up to 40 %). On larger ones from 32: the open ends and outliers gain
+  /// (spiral with outliers 10^4-10^6 0.88-0.97× the time of 256, which was 0.56× that of 1,024 at
+  /// 10^5), and the circles do not move; from 8 or fewer the noise-free circle of 10^6 plans its
+  /// many small fits for more than they save (1.08×, 4: 1.32× and twice the memory).
   static std::size_t min_size_for(std::size_t samples) {
-    return samples <= kTileSize ? 16 : 256;
+    return samples <= kTileSize ? 16 : 32;
   }
   ~PassFits();
   PassFits(const PassFits&) = delete;
