@@ -8,8 +8,8 @@
 //   - the slowdown of a one-thread reconstruction when both CPUs run one at once, against one
 //     alone: 1.0 when they are two cores, towards 2 when they share one (SMT siblings, or an
 //     overcommitted host).
-// Seen so far: ~85 ns and 1.0 (the fast state), 320-400 ns and 1.0 (far apart), 70-95 ns and
-// 1.4 (sharing a core). Prints one line; --json for a JSON object.
+// Seen so far: 85-100 ns and 1.0 (two cores, the fast state), 320-450 ns and 1.0-1.1 (two cores
+// far apart), 70-115 ns and 1.4 (one core shared). Prints one line; --json for a JSON object.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -77,7 +77,8 @@ double round_trip_ns(int rounds) {
 /// samples, the visit loop's own mix of work (a synthetic loop missed the slowdown of two vCPUs
 /// on one core: latency-bound work shares a core well): its seconds.
 double compute_seconds() {
-  static const std::vector<fitconnect::Point> points = fitconnect::bench::make_case("noisy-circle", 2000, 1);
+  static const std::vector<fitconnect::Point> points =
+      fitconnect::bench::make_case("noisy-circle", 2000, 1);
   fitconnect::Options options;
   options.threads = 1;
   const auto start = std::chrono::steady_clock::now();
@@ -113,8 +114,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr,
                  "usage: machine_state [--json]\n"
                  "  the round trip of a cache line between CPU 0 and CPU 1 (ns) and the slowdown\n"
-                 "  of a one-thread reconstruction run on both at once (1.0: two cores; towards 2:\n"
-                 "  one core shared)\n");
+                 "  of a one-thread reconstruction run on both at once (1.0: two cores;\n"
+                 "  towards 2: one core shared)\n");
     return 2;
   }
   if (std::thread::hardware_concurrency() < 2) {
@@ -126,7 +127,8 @@ int main(int argc, char** argv) {
   if (json)
     std::printf("{\"round_trip_ns\": %.0f, \"shared_slowdown\": %.2f}\n", trip, slowdown);
   else
-    std::printf("machine_state: cache-line round trip CPU 0-1 %.0f ns, both CPUs busy %.2fx slower\n",
-                trip, slowdown);
+    std::printf(
+        "machine_state: cache-line round trip CPU 0-1 %.0f ns, both CPUs busy %.2fx slower\n",
+        trip, slowdown);
   return 0;
 }
