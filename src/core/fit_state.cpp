@@ -226,6 +226,7 @@ PointFit make_fit(std::span<const Point> points, std::uint32_t p,
   thread_local std::vector<Point> local;
   thread_local std::vector<Keyed> below, above;
   thread_local std::vector<std::uint32_t> ids[2];
+  thread_local std::vector<double> keys;
   local.resize(neighbours.size() + 1);
   Point* const gathered = local.data();  // raw pointers: the loops below are the hottest code
   gathered[0] = points[p];
@@ -285,19 +286,33 @@ PointFit make_fit(std::span<const Point> points, std::uint32_t p,
   if (c.is_line) {
     for (std::size_t j = 0; j < n; ++j) place(j, order_key(c, gathered[0], gathered[j + 1]));
   } else {
+    // The keys first, in a loop of arithmetic only, which the compiler vectorises (a division
+    // per neighbour, 8 at a time with AVX-512); then the placing, which cannot be.
+    if (keys.size() < n) keys.resize(n);
+    double* const key_of = keys.data();
+    const Point centre = c.center;
+    const double lo = band.lo, hi = band.hi;
+    std::size_t within = 0;
+    std::uint64_t nearest_bits = std::bit_cast<std::uint64_t>(nearest_to_centre);
     for (std::size_t j = 0; j < n; ++j) {
       // order_key(), written out to share q - c with the centre test.
-      const Point b = gathered[j + 1] - c.center;
-      const double cr = cross(pc, b), dt = dot(pc, b), d = std::abs(cr) + std::abs(dt);
-      const double b2 = squared_norm(b);
-      nearest_to_centre = std::min(nearest_to_centre, b2);
-      within_band += (b2 > band.lo) & (b2 < band.hi);
+      const double bx = gathered[j + 1].x - centre.x, by = gathered[j + 1].y - centre.y;
+      const double cr = pc.x * by - pc.y * bx, dt = pc.x * bx + pc.y * by;
+      const double d = std::abs(cr) + std::abs(dt);
+      const double b2 = bx * bx + by * by;
+      // The minimum of b2 >= 0 (or NaN) as that of its bits, which are in the same order, so the
+      // compiler can vectorise it (a NaN's bits are above every number's: skipped, as std::min).
+      nearest_bits = std::min(nearest_bits, std::bit_cast<std::uint64_t>(b2));
+      within += static_cast<std::size_t>((b2 > lo) & (b2 < hi));
       // u with the sign of cr (cr < 0: -u), by flipping its sign bit, not by a branch; at d = 0
       // cr is zero too, so the key is +0 as order_key() has it.
       const double u = d == 0.0 ? 0.0 : 1.0 - dt / d;
       const std::uint64_t flip = static_cast<std::uint64_t>(cr < 0.0) << 63;
-      place(j, std::bit_cast<double>(std::bit_cast<std::uint64_t>(u) ^ flip));
+      key_of[j] = std::bit_cast<double>(std::bit_cast<std::uint64_t>(u) ^ flip);
     }
+    within_band = within;
+    nearest_to_centre = std::bit_cast<double>(nearest_bits);
+    for (std::size_t j = 0; j < n; ++j) place(j, key_of[j]);
   }
   fit.side = SideLists({ids[0].data(), count0}, {ids[1].data(), count1});
   if (!fit.side[0].empty() && !fit.side[1].empty()) {
