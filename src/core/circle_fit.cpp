@@ -153,14 +153,6 @@ CircleFit fit_impl(std::size_t n, Get get) {
 
 }  // namespace
 
-Point CircleFit::project(Point q) const {
-  if (is_line) return center + dot(q - center, direction) * direction;
-  const Point d = q - center;
-  const double len = norm(d);
-  if (len == 0.0) return center;
-  return center + (radius / len) * d;
-}
-
 // A line's normal is `direction` turned clockwise, so that on lines as on circles the coordinate
 // grows along perp(normal): a line behaves like the limit of a circle whose centre lies on the
 // side opposite to the normal.

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <span>
 
+#include "core/geometry.h"
 #include "fitconnect/types.h"
 
 namespace fitconnect::detail {
@@ -17,8 +18,15 @@ struct CircleFit {
   double radius = 0.0;   ///< circle radius (0 for a line)
   Point direction;       ///< unit tangent of a line fit (unused for circles)
 
-  /// Orthogonal projection of q onto the fit. For q at the centre, returns the centre.
-  [[nodiscard]] Point project(Point q) const;
+  /// Orthogonal projection of q onto the fit. For q at the centre, returns the centre. Inline:
+  /// Condition 3 projects three points per fit, and blending one per sample.
+  [[nodiscard]] Point project(Point q) const {
+    if (is_line) return center + dot(q - center, direction) * direction;
+    const Point d = q - center;
+    const double len = norm(d);
+    if (len == 0.0) return center;
+    return center + (radius / len) * d;
+  }
   /// Unit normal of the fit at (the projection of) q; pointing away from the centre for circles,
   /// `direction` turned clockwise for lines. On both, coordinate() grows along perp(normal).
   [[nodiscard]] Point normal_at(Point q) const;
