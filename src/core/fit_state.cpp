@@ -68,26 +68,23 @@ struct OutwardL1 {
   bool operator()(const Keyed& a, const Keyed& b) const { return a < b; }
 };
 
-/// The order key as an unsigned integer that sorts as the key compares (-0 and +0 equal): the
-/// sign bit set for keys >= 0, every bit flipped for keys < 0.
-std::uint64_t sortable_bits(double key) {
-  const std::uint64_t b = std::bit_cast<std::uint64_t>(key + 0.0);  // -0 + 0 = +0
-  return (b >> 63) != 0 ? ~b : b | (std::uint64_t{1} << 63);
-}
-
 /// Sorts v, whose ranks are a permutation of 0..n-1, by `less` (one of the two outward orders):
-/// a stable LSD radix sort on the top 32 bits of the key (no comparisons, so no mispredicted
-/// branches, which made std::sort the costlier half of sorting a noisy fit's sides), from rank
-/// order for L1 (ascending key, ties in rank order) and from reverse rank order by the
-/// complemented key for L0 (descending key, ties in reverse rank order); then an insertion sort
-/// by the full key, which only has to swap neighbours whose keys agree in those 32 bits.
+/// a stable LSD radix sort (no comparisons, so no mispredicted branches, which made std::sort the
+/// costlier half of sorting a noisy fit's sides) on a 16-bit bucket of the key, linear in it
+/// between the list's smallest and largest key (monotone, so it never reverses two keys), from
+/// rank order for L1 (ascending key, ties in rank order) and from reverse rank order by the
+/// complemented bucket for L0 (descending key, ties in reverse rank order); then an insertion
+/// sort by the full key, which only has to swap neighbours that share a bucket. Two passes of 8
+/// bits where the top 32 bits of the key's representation took four (their upper bits are the
+/// sign and exponent, which most keys of a list share).
 template <class Less>
 void radix_outward(std::span<Keyed> v, Less less) {
   constexpr bool descending = std::is_same_v<Less, OutwardL0>;
   struct Item {
-    std::uint32_t bits, rank;
+    std::uint32_t bucket, rank;
   };
-  constexpr int kDigits = 4;
+  constexpr int kDigits = 2;
+  constexpr double kTop = 65535.0;  // buckets 0..2^16 - 1
   thread_local std::vector<Keyed> by_rank;
   thread_local std::vector<Item> from, to;
   thread_local std::array<std::array<std::uint32_t, 256>, kDigits> count;
@@ -95,24 +92,34 @@ void radix_outward(std::span<Keyed> v, Less less) {
   by_rank.resize(n);
   from.resize(n);
   to.resize(n);
-  for (const Keyed& e : v) by_rank[e.second] = e;
+  double lo = v[0].first, hi = v[0].first;
+  for (const Keyed& e : v) {
+    by_rank[e.second] = e;
+    lo = std::min(lo, e.first);
+    hi = std::max(hi, e.first);
+  }
+  double scale = kTop / (hi - lo);
+  if (!(scale < std::numeric_limits<double>::infinity())) scale = 0.0;  // one key, or no range
   for (auto& c : count) c.fill(0);
   for (std::size_t i = 0; i < n; ++i) {
     const Keyed& e = by_rank[descending ? n - 1 - i : i];
-    const std::uint64_t bits = descending ? ~sortable_bits(e.first) : sortable_bits(e.first);
-    const auto top = static_cast<std::uint32_t>(bits >> 32);
-    from[i] = {top, e.second};
-    for (int d = 0; d < kDigits; ++d) ++count[d][(top >> (8 * d)) & 0xff];
+    // In [0, kTop] up to rounding, which is monotone too; clamped (a NaN to 0).
+    const double t = (e.first - lo) * scale;
+    const auto up = t > 0.0 ? static_cast<std::uint32_t>(std::min(t, kTop)) : 0u;
+    const std::uint32_t bucket = descending ? 65535u - up : up;
+    from[i] = {bucket, e.second};
+    ++count[0][bucket & 0xff];
+    ++count[1][bucket >> 8];
   }
   for (int d = 0; d < kDigits; ++d) {
     auto& c = count[d];
-    if (c[(from[0].bits >> (8 * d)) & 0xff] == n) continue;  // one value: nothing to move
+    if (c[(from[0].bucket >> (8 * d)) & 0xff] == n) continue;  // one value: nothing to move
     std::uint32_t sum = 0;
     for (std::uint32_t& x : c) sum += std::exchange(x, sum);
-    for (std::size_t i = 0; i < n; ++i) to[c[(from[i].bits >> (8 * d)) & 0xff]++] = from[i];
+    for (std::size_t i = 0; i < n; ++i) to[c[(from[i].bucket >> (8 * d)) & 0xff]++] = from[i];
     from.swap(to);
   }
-  // Many keys that agree in their top 32 bits (points on one ray from the centre, say) would make
+  // Many keys in one bucket (points on one ray from the centre, say) would make
   // the insertion sort quadratic: past a budget of moves, std::sort finishes the job.
   std::size_t budget = 4 * n + 32;
   for (std::size_t i = 0; i < n; ++i) {
