@@ -119,8 +119,8 @@ void radix_outward(std::span<Keyed> v, Less less) {
     for (std::size_t i = 0; i < n; ++i) to[c[(from[i].bucket >> (8 * d)) & 0xff]++] = from[i];
     from.swap(to);
   }
-  // Many keys in one bucket (points on one ray from the centre, say) would make
-  // the insertion sort quadratic: past a budget of moves, std::sort finishes the job.
+  // Many keys in one bucket (points on one ray from the centre, say) would make the insertion
+  // sort quadratic: past a budget of moves, std::sort finishes the job.
   std::size_t budget = 4 * n + 32;
   for (std::size_t i = 0; i < n; ++i) {
     const Keyed x = by_rank[from[i].rank];
