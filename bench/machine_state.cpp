@@ -41,22 +41,30 @@ bool pin_to(int cpu) {
 }
 
 /// Median of five runs of `rounds` round trips of one cache line between CPU 0 and CPU 1, in ns
-/// per round trip; negative when the threads cannot be pinned.
+/// per round trip; negative when the threads cannot be pinned. Both threads are pinned before the
+/// first round trip: unpinned on one CPU, every trip would wait for a time slice, for minutes.
 double round_trip_ns(int rounds) {
   std::vector<double> runs;
   for (int run = 0; run < 5; ++run) {
     alignas(64) static std::atomic<int> turn{0};
     turn.store(0);
-    bool pinned = true;
+    std::atomic<int> other_pinned{0};  // 1 pinned, -1 not
+    std::atomic<bool> stop{false};
+    const bool here = pin_to(0);
     std::thread other([&] {
-      pinned = pin_to(1) && pinned;
+      other_pinned.store(pin_to(1) ? 1 : -1);
       for (int i = 0; i < rounds; ++i) {
-        while (turn.load(std::memory_order_acquire) != 2 * i + 1) {
-        }
+        while (turn.load(std::memory_order_acquire) != 2 * i + 1)
+          if (stop.load(std::memory_order_relaxed)) return;
         turn.store(2 * i + 2, std::memory_order_release);
       }
     });
-    const bool here = pin_to(0);
+    while (other_pinned.load() == 0) std::this_thread::yield();
+    if (!here || other_pinned.load() < 0) {
+      stop.store(true);
+      other.join();
+      return -1.0;
+    }
     const auto start = std::chrono::steady_clock::now();
     for (int i = 0; i < rounds; ++i) {
       turn.store(2 * i + 1, std::memory_order_release);
@@ -66,7 +74,6 @@ double round_trip_ns(int rounds) {
     const double ns =
         std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - start).count();
     other.join();
-    if (!here || !pinned) return -1.0;
     runs.push_back(ns / rounds);
   }
   std::sort(runs.begin(), runs.end());
