@@ -584,6 +584,10 @@ void run_visit_loop(ConnectState& st, const std::function<void(double)>& progres
       if (const std::uint32_t q = st.pending->peek(2); q != kNone) prefetch_neighbourhood(st, q);
       if (const std::uint32_t q = st.pending->peek(1); q != kNone) prefetch_neighbour_fits(st, q);
     }
+    if (st.ahead && st.ahead->planned()) {
+      if (const std::uint32_t q = st.pending->peek(2); q != kNone) st.ahead->prefetch(q, 2);
+      if (const std::uint32_t q = st.pending->peek(1); q != kNone) st.ahead->prefetch(q, 1);
+    }
     if (st.pending->passes() != pass) {
       // A pass in which nothing changed would repeat forever (every remaining point is exhausted
       // and stuck): stop here instead of spinning to the pass cap as REF does (§7.1).

@@ -244,6 +244,25 @@ void PassFits::start_pass(ConnectState& st) {
   if (sleeping_.load()) generation_.notify_one();
 }
 
+void PassFits::prefetch(std::uint32_t p, int ahead) const {
+  if (!planned()) return;
+  const std::uint32_t j = now_.of[p];
+  if (j == kNone) return;
+  const Job& job = now_.jobs[j];
+  if (ahead >= 2) {
+    __builtin_prefetch(&now_.stage[j]);
+    const auto* record = reinterpret_cast<const char*>(made_[job.made].get());
+    for (std::size_t line = 0; line < sizeof(Made); line += 64) __builtin_prefetch(record + line);
+    return;
+  }
+  // The side lists only once the fit is made (acquire: the helper no longer writes the record).
+  if (now_.stage[j].load(std::memory_order_acquire) != kReady) return;
+  const Made& m = *made_[job.made];
+  const auto* data = reinterpret_cast<const char*>(m.sides.data());
+  const std::size_t bytes = m.sides.size() * sizeof(std::uint32_t);
+  for (std::size_t at = 0; at < bytes; at += 64) __builtin_prefetch(data + at);
+}
+
 std::optional<PointFit> PassFits::claim(std::uint32_t p, std::size_t size) {
   largest_ = std::max(largest_, size);
   if (next_.count() > 0) {

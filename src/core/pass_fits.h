@@ -69,6 +69,13 @@ class PassFits {
   /// the next pass once this visit reaches its size (the guess would be stale, and past it the
   /// visit may move the neighbour cache the guess reads).
   std::optional<PointFit> claim(std::uint32_t p, std::size_t size);
+  /// Memory hints for the visit of p a few visits from now (no effect on results): with
+  /// `ahead` = 2 the lines of p's job that the helper writes (its stage and record), with 1, if
+  /// the fit is made, its side lists. claim() reads these lines right after the other core wrote
+  /// them; fetched a visit ahead, the transfers overlap the visits before.
+  void prefetch(std::uint32_t p, int ahead) const;
+  /// True while this pass has a plan (prefetch() has something to fetch).
+  [[nodiscard]] bool planned() const { return now_.count() > 0; }
   /// Stops planning: waits until the helper no longer reads the state (call before the state
   /// changes other than through visits, and before it is destroyed).
   void finish();
