@@ -245,6 +245,11 @@ bool locally_exhausted(ConnectState& st, std::uint32_t p) {
   }
   const PointFit& f = st.fit[p];
   if (!f.exists()) return false;
+  // An unlinked point is at its bound only once K(p) reaches kGrowthFactor * feature +
+  // kGrowthSlack (below, with feature >= 1): short of the smallest such bound, or of the bound
+  // the largest fit seen so far sets, the answer is no, whatever the other neighbours hold.
+  const std::size_t grown = st.knn[p].size();
+  if (links == 0 && grown < kGrowthFactor + kGrowthSlack) return false;
   std::size_t feature = 0;
   bool blocked = false;
   for (std::uint32_t q : f.side.all()) {
@@ -263,6 +268,7 @@ bool locally_exhausted(ConnectState& st, std::uint32_t p) {
     // the curve: it would let p grow eight times as far.
     const std::size_t size = st.fit[q].size();
     feature = std::max(feature, size < kOpenEndGrowthFloor || !st.bound_open_ends ? size : 1);
+    if (links == 0 && kGrowthFactor * feature + kGrowthSlack > grown) return false;
   }
   // A point whose larger fits keep failing while K(p) grows (J keeps its last conforming fit),
   // among removed and pending points only: that fit is the only feature it has. Its own fit is
