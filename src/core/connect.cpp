@@ -294,6 +294,11 @@ bool locally_exhausted(ConnectState& st, std::uint32_t p) {
 
 /// I: propagate Q — unlink every linked referrer of an affected point that became inconsistent.
 void propagate(ConnectState& st) {
+  if (st.affected.empty()) return;
+  // The affected points share most of their referrers, and only unlink_all() below changes the
+  // state while Q is worked off: a referrer found consistent is not tested again until it does
+  // (the test is a function of the state alone, so the answer would be the same).
+  std::uint32_t unchanged = st.consistent_marks.fresh();
   while (!st.affected.empty()) {
     // One sweep in ascending order; the successor is fixed before q is processed (§5.4 I).
     std::uint32_t q = st.affected.first();
@@ -301,7 +306,14 @@ void propagate(ConnectState& st) {
       const std::uint32_t successor = st.affected.after(q);
       st.affected.erase(q);
       st.referrers.for_each(q, [&](std::uint32_t n) {
-        if (st.degree(n) > 0 && !is_consistent(st, n)) unlink_all(st, n);
+        if (st.degree(n) == 0) return;
+        if (st.consistent_marks.has(n, unchanged)) return;
+        if (is_consistent(st, n)) {
+          st.consistent_marks.stamp[n] = unchanged;
+          return;
+        }
+        unlink_all(st, n);
+        unchanged = st.consistent_marks.fresh();
       });
       if (successor == kNone) break;
       q = st.affected.from(successor);
@@ -326,6 +338,7 @@ ConnectState::ConnectState(const NeighborIndex& idx, std::unique_ptr<VisitSchedu
   affected.set_order(order_rank, order_unrank);
   side_marks.stamp = large_vector<std::uint32_t>(idx.size(), 0u);
   chain_marks.stamp = large_vector<std::uint32_t>(idx.size(), 0u);
+  consistent_marks.stamp = large_vector<std::uint32_t>(idx.size(), 0u);
   waits_at_bound = large_vector<std::uint8_t>(idx.size(), std::uint8_t{0});
 }
 

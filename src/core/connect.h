@@ -172,6 +172,9 @@ struct ConnectState {
   bool changed = false;  ///< some state or link changed during the current pass
   mutable SampleMarks side_marks;   ///< scratch for chain walks (membership in a side list)
   mutable SampleMarks chain_marks;  ///< scratch for chain walks (membership in the chain)
+  /// propagate(): the linked points found consistent since the state last changed (their test
+  /// would give the same answer again).
+  SampleMarks consistent_marks;
 
   std::span<const std::uint32_t> rank;  ///< internal index -> the index whose order counts
   PassFits* ahead = nullptr;  ///< fits made ahead on a helper thread (pass_fits.h), if any
