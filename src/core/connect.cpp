@@ -360,7 +360,7 @@ int ConnectState::side_in(std::uint32_t owner, std::uint32_t q) const {
   const PointFit& f = fit[owner];
   const std::size_t m = f.size() - 1;  // fitted neighbours: K(owner)[0, m)
   if (m == 0 || q == owner) return -1;
-  const std::uint32_t last = knn[owner][m - 1];
+  const std::uint32_t last = f.last_neighbour;  // == knn[owner][m - 1], without reading K
   const Point o = points[owner];
   const int within = q == last ? 1 : within_by_distance(o, points[q], points[last]);
   if (within < 0) return f.side_of(q);

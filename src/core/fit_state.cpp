@@ -228,6 +228,7 @@ void sort_list(std::span<std::uint32_t> list, std::span<Keyed> keyed, Less less)
 PointFit make_fit(std::span<const Point> points, std::uint32_t p,
                   std::span<const std::uint32_t> neighbours, SideOrder order) {
   PointFit fit;
+  if (!neighbours.empty()) fit.last_neighbour = neighbours.back();
   // Scratch buffers reused across calls (one set per thread): make_fit runs once per visit. The
   // fitted points are gathered once into `local` (p first), which the fit and the keys then scan.
   thread_local std::vector<Point> local;

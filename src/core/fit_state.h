@@ -86,6 +86,10 @@ struct PointFit {
   /// The side lists are in outward order. A non-conforming fit made with SideOrder::if_conforming
   /// has them in kNN order (same members) until order_sides(): most such fits are rejected at once.
   bool ordered = true;
+  /// The farthest fitted neighbour (the last of the K(p) prefix the fit was made of), or
+  /// UINT32_MAX: side_in() compares distances with it, and reading it here spares a visit the
+  /// load of K(p)'s list (in the padding: the struct does not grow).
+  std::uint32_t last_neighbour = static_cast<std::uint32_t>(-1);
 
   /// 0 or 1 when q is in L0 or L1, -1 when q is not in this fit.
   [[nodiscard]] int side_of(std::uint32_t q) const;
