@@ -111,8 +111,9 @@ int run(const ReconstructArgs& a) {
     throw InvalidInput(a.input + ": " + std::to_string(points.size()) +
                        " points, more than --max-points " + std::to_string(options.max_points));
   // One run per process: the heap can be readied for it (see reserve_heap(); same results). It
-  // takes the run's first 2 MB page fault ahead of the run, so its time counts as the run's
-  // (seconds and the prepare phase), as it would without it.
+  // grows and advises the heap; the run itself then faults in the 2 MB pages it writes (0.1 ms
+  // each, up to ~3 ms on this VM when the host must back the page: docs/performance.md, 22nd
+  // round). Its time counts as the run's (seconds and the prepare phase).
   const auto reserve_start = std::chrono::steady_clock::now();
   reserve_heap(points.size());
   const std::chrono::duration<double> reserve_took = std::chrono::steady_clock::now() - reserve_start;
