@@ -94,8 +94,13 @@ std::uint32_t PassFits::add(Plan& plan, std::uint32_t p, std::uint32_t size,
 
 bool PassFits::withdraw(Plan& plan, std::uint32_t j) {
   plan.of[plan.jobs[j].p] = kNone;
-  int expected = kPlanned;
-  if (plan.stage[j].compare_exchange_strong(expected, kWithdrawn)) return false;
+  // A made fit (nine in ten) is left as it is: the helper never touches a job again once it is
+  // ready, and nothing reads the stage of a job no map leads to. So the line the helper wrote is
+  // only read here (a compare-and-swap would take it over, a second transfer between cores).
+  int expected = plan.stage[j].load(std::memory_order_acquire);
+  if (expected == kReady) return true;
+  if (expected == kPlanned && plan.stage[j].compare_exchange_strong(expected, kWithdrawn))
+    return false;
   while (expected == kFitting) {
     relax();
     expected = plan.stage[j].load(std::memory_order_acquire);
