@@ -156,12 +156,15 @@ class PassFits {
   // it was not taken in), and a taken plan is done when the helper has finished or abandoned the
   // walk.
   enum PlanStage : int { kNoPlan, kPublished, kTaken };
-  std::atomic<int> plan_{kNoPlan};
+  // On a cache line of their own: the helper reads them all the time (abandon_ before every fit,
+  // generation_ while it waits), and the counters above, which every visit that claims a fit
+  // writes, shared their line (docs/performance.md, 22nd round).
+  alignas(64) std::atomic<int> plan_{kNoPlan};
   std::atomic<std::uint64_t> generation_{0};  // bumped with every plan, and to stop the helper
   std::atomic<bool> abandon_{false};          // main asks the helper to stop walking
   std::atomic<bool> stop_{false};
   std::atomic<bool> sleeping_{false};
-  std::thread helper_;
+  alignas(64) std::thread helper_;
 };
 
 }  // namespace fitconnect::detail
