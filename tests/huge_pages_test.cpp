@@ -5,12 +5,10 @@
 // once, advises the growth and leaves the next allocations on it; results do not change.
 #include <gtest/gtest.h>
 #if defined(__GLIBC__)
-#include <malloc.h>
 #include <sys/mman.h>
 #include <unistd.h>
 #endif
 
-#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <fstream>
@@ -234,30 +232,6 @@ TEST(ReserveHeap, BelowTwoHundredThousandSamplesNothingIsFaultedIn) {
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   EXPECT_FALSE(resident(inside).value_or(true));
   EXPECT_FALSE(resident(block.get() + (std::size_t{60} << 20)).value_or(true));
-}
-
-TEST(ReserveHeap, BelowTwoHundredFiftySixSamplesTheFreeTopOfTheHeapIsMapped) {
-#if defined(__GLIBC__) && defined(MADV_POPULATE_WRITE)
-  if (!kGlibcMalloc) GTEST_SKIP() << "needs glibc's malloc";
-  // The free top of the heap: taken from the system, not yet written (but for its header).
-  const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
-  const auto brk_end = reinterpret_cast<std::uintptr_t>(heap_end());
-  const auto top = (brk_end - mallinfo2().keepcost + page - 1) & ~(page - 1);
-  // 100 samples: 64 KB + 16 KB are mapped from the top's first whole page, if the top holds them.
-  const std::uintptr_t wanted = std::min(brk_end & ~(page - 1), top + 100 * 640 + (16 << 10));
-  std::uintptr_t fresh = 0;
-  for (std::uintptr_t at = top; at < wanted && fresh == 0; at += page)
-    if (const auto in = resident(reinterpret_cast<const void*>(at)); in.has_value() && !*in) fresh = at;
-  if (fresh == 0) GTEST_SKIP() << "no page of the heap's free top is unmapped here";
-  EXPECT_EQ(reserve_heap(100), 0u) << "no 2 MB page is advised below 256 samples";
-  EXPECT_TRUE(resident(reinterpret_cast<const void*>(fresh)).value_or(false))
-      << "a page of the heap's free top a run of 100 samples would use is still unmapped";
-  // Nothing beyond what such a run uses.
-  for (std::uintptr_t at = wanted + page; at < (brk_end & ~(page - 1)); at += page)
-    EXPECT_FALSE(resident(reinterpret_cast<const void*>(at)).value_or(false)) << "too much mapped";
-#else
-  GTEST_SKIP() << "needs glibc and MADV_POPULATE_WRITE";
-#endif
 }
 
 TEST(ReserveHeap, ResultsAreTheSameWithAndWithout) {

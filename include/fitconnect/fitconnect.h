@@ -35,10 +35,8 @@ Result reconstruct(std::span<const Point> points, const Options& options = {});
 /// glibc then serves blocks up to 32 MB from the heap and keeps freed memory for reuse instead of
 /// returning it to the system, which is why reconstruct() does not do it for you; the command-line
 /// tool does. Call it from the main thread (other threads allocate from arenas of their own).
-/// Below 256 samples (where a first 2 MB page costs more than such a run saves) it only maps, in
-/// one call, the 4 KB pages of the heap's free top that such a run would write (about 600 bytes
-/// per sample), which it would otherwise fault in one by one; malloc's settings stay as they were.
-/// It does nothing elsewhere (other systems, other allocators, sanitizer builds).
+/// It does nothing below 256 samples (a first 2 MB page costs more than such a run saves), nor
+/// elsewhere (other systems, other allocators, sanitizer builds).
 /// \return the bytes of heap newly advised for huge pages; 0 if nothing was done (also when an
 ///         earlier call left enough free heap)
 std::size_t reserve_heap(std::size_t points);

@@ -256,9 +256,7 @@ def reserve_heap(points: int) -> int:
     are the same with or without it. Lasting: glibc then
     serves blocks up to 32 MB (NumPy arrays too) from the heap and keeps freed memory for reuse
     instead of returning it to the system, so call it in programs that mostly reconstruct, once,
-    from the main thread. Below 256 samples it only maps the 4 KB pages of the heap's free top
-    that such a run would write, in one call (malloc's settings stay as they were); on other
-    systems it does nothing.
+    from the main thread. Below 256 samples, and on other systems, it does nothing.
 
     Returns:
         The bytes newly advised for huge pages; 0 if nothing was done (also when an earlier call

@@ -137,25 +137,7 @@ std::size_t reserve_heap(std::size_t points) {
   // A first huge page costs 0.1-0.15 ms to clear, more than the few 4 KB pages a run over fewer
   // samples touches (measured: 22-157 samples 0.02-0.14 ms slower, 263-2512 faster).
   constexpr std::size_t kWorthIt = 256;
-  if (points < kWorthIt) {
-#if defined(MADV_POPULATE_WRITE)
-    // Such a run touches some 600 bytes per sample of fresh heap, mostly inside the free top of
-    // the heap that glibc has already taken from the system (its top pad, 128 KB) but not yet
-    // written: those 4 KB pages are mapped here in one call (about 1 µs each) instead of faulted
-    // in one by one during the run (6-9 µs each on this VM). Nothing else changes.
-    constexpr std::size_t kSmallBytesPerPoint = 640, kSmallFloor = std::size_t{16} << 10;
-    const long page_size = sysconf(_SC_PAGESIZE);
-    if (page_size <= 0) return 0;
-    const auto page = static_cast<std::uintptr_t>(page_size);
-    const auto brk_end = reinterpret_cast<std::uintptr_t>(sbrk(0));
-    const std::size_t top = mallinfo2().keepcost;
-    if (brk_end == static_cast<std::uintptr_t>(-1) || top == 0 || top > brk_end) return 0;
-    const auto begin = (brk_end - top + page - 1) & ~(page - 1);
-    const auto end = std::min(brk_end & ~(page - 1), begin + points * kSmallBytesPerPoint + kSmallFloor);
-    if (end > begin) (void)madvise(reinterpret_cast<void*>(begin), end - begin, MADV_POPULATE_WRITE);
-#endif
-    return 0;
-  }
+  if (points < kWorthIt) return 0;
   const std::size_t bytes = points * kBytesPerPoint + kFloor;
   const std::size_t want = std::min(kCap, (bytes + huge - 1) & ~(huge - 1));
 
