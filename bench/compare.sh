@@ -11,8 +11,9 @@
 # --schedule S sets Options::schedule on both sides, --schedule-a/-b on one (tiled or reference;
 # revisions before the tiled schedule accept only reference). E.g. the two schedules of one build:
 #   bench/compare.sh HEAD HEAD --schedule-a reference
-# Builds are cached by commit in build/compare/<sha>/ (redone when the bench drivers here change);
-# delete that folder to rebuild.
+# Builds are cached by commit in build/compare/<sha>-native/ (or <sha>/ for NATIVE=0: both sides
+# are compiled as this checkout's build/ is, -march=native unless it was configured without;
+# redone when the bench drivers here change); delete that folder to rebuild.
 #   bench/compare.sh REV_A REV_B --outputs [--n N] [--threads T]
 # instead runs this checkout's bench/output_hash.cpp, compiled against each revision, on the
 # shared data files and the three cases at N (default 10^5), and prints the lines that differ:
@@ -37,6 +38,14 @@ ROOT=$(git -C "$(dirname "$0")/.." rev-parse --show-toplevel)
 OUT="$ROOT/build/compare"
 CXX=${CXX:-c++}
 JOBS=${JOBS:-2}
+# Both sides are built as this checkout's build/ is (scripts/setup.sh: -march=native unless
+# NATIVE=0), so the ratios are those of the binaries people run; NATIVE=0 or 1 overrides.
+if [[ -z "${NATIVE:-}" ]]; then
+  NATIVE=1
+  grep -q '^FITCONNECT_NATIVE:BOOL=OFF' "$ROOT/build/CMakeCache.txt" 2>/dev/null && NATIVE=0
+fi
+ARCH_FLAGS=()
+[[ "$NATIVE" == 0 ]] || ARCH_FLAGS=(-march=native)
 mkdir -p "$OUT"
 
 # build_rev REV: prints the path of a scaling binary for REV (progress goes to stderr).
@@ -45,6 +54,7 @@ build_rev() {
   sha=$(git -C "$ROOT" rev-parse --verify "$1^{commit}") || { echo "compare: no revision '$1'" >&2; exit 2; }
   sha=${sha:0:12}
   dir="$OUT/$sha"
+  [[ "$NATIVE" == 0 ]] || dir="$OUT/$sha-native"
   # The drivers are this checkout's: a cached build made from other driver sources is redone.
   local drivers
   drivers=$(cat "$ROOT"/bench/{scaling.cpp,output_hash.cpp,file_times.cpp,bench_inputs.h,shared_data.h} | cksum)
@@ -56,20 +66,21 @@ build_rev() {
     git -C "$ROOT" worktree add --detach --force "$dir/src" "$sha" >/dev/null 2>&1
     cmake -S "$dir/src" -B "$dir/build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
       -DFITCONNECT_BUILD_TESTS=OFF -DFITCONNECT_BUILD_CLI=OFF -DFITCONNECT_BUILD_PYTHON=OFF \
-      -DFITCONNECT_BUILD_BENCH=OFF -DFITCONNECT_BUILD_RENDER=OFF "-DFITCONNECT_DATA_DIR=$ROOT/../shared/data" \
+      -DFITCONNECT_BUILD_BENCH=OFF -DFITCONNECT_BUILD_RENDER=OFF \
+      "-DFITCONNECT_NATIVE=$([[ "$NATIVE" == 0 ]] && echo OFF || echo ON)" "-DFITCONNECT_DATA_DIR=$ROOT/../shared/data" \
       >"$dir/cmake.log" 2>&1 || { echo "compare: configuring $1 failed, see $dir/cmake.log" >&2; exit 1; }
     cmake --build "$dir/build" --target fitconnect -j "$JOBS" >>"$dir/cmake.log" 2>&1 \
       || { echo "compare: building $1 failed, see $dir/cmake.log" >&2; exit 1; }
-    # Same optimisation flags as CMake's Release build; the library is static.
-    "$CXX" -std=c++20 -O3 -DNDEBUG -I"$dir/src/include" -o "$dir/scaling.tmp" \
+    # Same optimisation flags as CMake's Release build (and the library's -march); it is static.
+    "$CXX" -std=c++20 -O3 -DNDEBUG "${ARCH_FLAGS[@]}" -I"$dir/src/include" -o "$dir/scaling.tmp" \
       "$ROOT/bench/scaling.cpp" "$dir/build/libfitconnect.a" -pthread \
       || { echo "compare: compiling bench/scaling.cpp against $1 failed" >&2; exit 1; }
     mv "$dir/scaling.tmp" "$dir/scaling"
-    "$CXX" -std=c++20 -O3 -DNDEBUG -I"$dir/src/include" "-DFITCONNECT_DATA_DIR=\"$ROOT/../shared/data\"" \
+    "$CXX" -std=c++20 -O3 -DNDEBUG "${ARCH_FLAGS[@]}" -I"$dir/src/include" "-DFITCONNECT_DATA_DIR=\"$ROOT/../shared/data\"" \
       -o "$dir/output_hash.tmp" "$ROOT/bench/output_hash.cpp" "$dir/build/libfitconnect.a" -pthread \
       || { echo "compare: compiling bench/output_hash.cpp against $1 failed" >&2; exit 1; }
     mv "$dir/output_hash.tmp" "$dir/output_hash"
-    "$CXX" -std=c++20 -O3 -DNDEBUG -I"$dir/src/include" "-DFITCONNECT_DATA_DIR=\"$ROOT/../shared/data\"" \
+    "$CXX" -std=c++20 -O3 -DNDEBUG "${ARCH_FLAGS[@]}" -I"$dir/src/include" "-DFITCONNECT_DATA_DIR=\"$ROOT/../shared/data\"" \
       -o "$dir/file_times.tmp" "$ROOT/bench/file_times.cpp" "$dir/build/libfitconnect.a" -pthread \
       || { echo "compare: compiling bench/file_times.cpp against $1 failed" >&2; exit 1; }
     mv "$dir/file_times.tmp" "$dir/file_times"
