@@ -212,6 +212,11 @@ if(TARGET fitconnect_render)
   fitconnect_add_test(render_test render_test.cpp)
   # cairo also decodes the PNGs the tests check pixel by pixel.
   target_link_libraries(render_test PRIVATE fitconnect_render PkgConfig::CAIRO)
+  # GCC 12 at -O3 reports std::regex's internal std::function as maybe uninitialised (a false
+  # positive inside libstdc++'s headers, GCC bug 105616); the test's own code is unaffected.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(render_test PRIVATE -Wno-maybe-uninitialized)
+  endif()
 endif()
 
 # ---- CLI smoke tests of the pictures (`render`, `reconstruct --render`) -------------------------

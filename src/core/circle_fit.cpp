@@ -3,7 +3,14 @@
 // use a proper line mode for (near-)collinear input instead of REF's ad-hoc circle (§3.3, §11.5).
 #include "core/circle_fit.h"
 
+// GCC 12 warns of uninitialised vectors inside Eigen's AVX-512 kernels once they are inlined here
+// (with -march=native on a CPU that has AVX-512): a false positive of those intrinsics' headers,
+// which only these lines can silence (the warnings point into the compiler's own headers).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <Eigen/Dense>
+#pragma GCC diagnostic pop
 #include <algorithm>
 #include <cmath>
 #include <limits>
