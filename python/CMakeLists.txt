@@ -11,7 +11,7 @@ set(_package_dir ${FITCONNECT_PYTHON_DIR}/fitconnect)
 # parallel) rather than pybind11's plain -flto, which runs them one by one and says so in a
 # warning on every build. pybind11 adds its own flags only while this variable is undefined.
 include(CheckIPOSupported)
-check_ipo_supported(RESULT _ipo OUTPUT _ipo_output LANGUAGES CXX)
+check_ipo_supported(RESULT _ipo LANGUAGES CXX)
 set(CMAKE_INTERPROCEDURAL_OPTIMIZATION ${_ipo})
 pybind11_add_module(fitconnect_python MODULE src/module.cpp)
 # $<1:...> keeps multi-config generators from appending a per-configuration subfolder.
