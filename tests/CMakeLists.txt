@@ -284,6 +284,7 @@ fitconnect_add_test(spatial_order_test spatial_order_test.cpp)
 fitconnect_add_test(huge_pages_test huge_pages_test.cpp)
 fitconnect_add_test(work_set_test work_set_test.cpp)
 fitconnect_add_test(pass_fits_test pass_fits_test.cpp)
+fitconnect_add_test(tile_phase_test tile_phase_test.cpp)
 fitconnect_add_test(parallel_test parallel_test.cpp)
 
 # ---- CLI smoke tests of the toolkit (`sample`, `eval`, issue 5) ---------------------------------

@@ -132,7 +132,9 @@ TEST(Hostile, WorkLimitStopsAGridWithAClearError) {
   const std::string what = work_limit_error(shuffled_grid(100, 3), 200'000);
   ASSERT_FALSE(what.empty()) << "expected LimitExceeded";
   EXPECT_NE(what.find("over the work limit of 200000"), std::string::npos) << what;
-  EXPECT_NE(what.find("of 10000 samples still unsettled"), std::string::npos) << what;
+  // 10^4 samples are two tiles: the limit is passed in the tile phase (tile_phase.h).
+  EXPECT_NE(what.find("the 10000 samples were being reconstructed tile by tile"), std::string::npos)
+      << what;
 }
 
 // The 1000 x 1000 grid with FitConnect: a clear error within a bounded time (about 5 s in
@@ -144,7 +146,7 @@ TEST(Hostile, MillionPointGridStopsAtTheWorkLimit) {
 #else
   const std::string what = work_limit_error(shuffled_grid(1000, 5), 10'000'000);
   ASSERT_FALSE(what.empty()) << "expected LimitExceeded";
-  EXPECT_NE(what.find("samples still unsettled"), std::string::npos) << what;
+  EXPECT_NE(what.find("samples were being reconstructed tile by tile"), std::string::npos) << what;
 #endif
 }
 

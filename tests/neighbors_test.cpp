@@ -367,5 +367,42 @@ TEST(GrowingNeighbors, AnOutlierBesideADenseCurveGrowsToTheOraclesList) {
   }
 }
 
+// A view of a range of the samples (the tile phase, tile_phase.h): each list is the whole input's
+// list, renumbered, up to (not including) its first sample outside the range. Integer grids put
+// many samples at one distance, so the cut falls inside tie shells too.
+TEST(NeighborIndex, ViewListsArePrefixesOfTheWholeInputsLists) {
+  for (const bool grid : {false, true}) {
+    std::mt19937_64 rng(grid ? 5 : 6);
+    std::vector<Point> pts(400);
+    for (Point& p : pts) {
+      const double x = test::uniform01(rng), y = test::uniform01(rng);
+      p = grid ? Point{std::floor(x * 14), std::floor(y * 14)} : Point{x, y};
+    }
+    const NeighborIndex whole(pts);
+    using Range = std::pair<std::uint32_t, std::size_t>;
+    for (const auto& [begin, count] : {Range{0, 150}, Range{120, 200}, Range{300, 100}}) {
+      const NeighborIndex view(whole, begin, count);
+      ASSERT_EQ(view.size(), count);
+      ASSERT_EQ(view.points().data(), pts.data() + begin);
+      for (std::uint32_t s = 0; s < count; ++s) {
+        const auto all = oracle(pts, pts[begin + s], begin + s);
+        for (std::size_t k : {1u, 5u, 8u, 40u, 63u, 100u, 399u}) {
+          std::vector<std::uint32_t> expected;
+          for (std::size_t j = 0; j < std::min(k, all.size()); ++j) {
+            if (all[j] < begin || all[j] >= begin + count) break;
+            expected.push_back(all[j] - begin);
+          }
+          ASSERT_EQ(view.nearest_others(s, k), expected) << "sample " << s << ", k " << k;
+          if (k < NeighborIndex::kSmallQuery) {
+            std::vector<std::uint32_t> out(k);
+            out.resize(view.nearest_others(s, k, out));
+            ASSERT_EQ(out, expected) << "sample " << s << ", k " << k << " (buffer)";
+          }
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace fitconnect::detail

@@ -213,9 +213,10 @@ Action add_reconstruct_command(CLI::App& app) {
   sub->add_option("--schedule", args->schedule,
                   "Visit order of the FitConnect loop: tiled (the default: REF's passes, made "
                   "tile by tile over spatial tiles of up to 8,192 points; the same result as "
-                  "reference on inputs of up to 8,192 points, faster on large ones) or reference "
-                  "(REF's passes over all points in input order, for comparisons with REF). "
-                  "Example: --schedule reference")
+                  "reference on inputs of up to 8,192 points; on larger ones the tiles are first "
+                  "reconstructed on their own, in parallel, then their seams: faster, and the "
+                  "same result for any --threads) or reference (REF's passes over all points in "
+                  "input order, for comparisons with REF). Example: --schedule reference")
       ->check(CLI::IsMember({"tiled", "reference"}));
   sub->add_option("--threads", args->threads,
                   "Worker threads for the parallel stages; 0 = all cores (default). The result "

@@ -28,9 +28,12 @@ enum class Schedule {
   /// Passes over the pending points as REF makes them, but tile by tile: the samples are cut
   /// into spatial tiles of at most 8,192 (quadtree cells along a Morton curve), and a pass visits
   /// the tiles one after another, each in index order. The same visits as `reference` on inputs
-  /// of up to 8,192 samples (one tile); on larger ones a pass sweeps memory once instead of
-  /// jumping at every visit (10^6 random-order samples: the visit loop about twice as fast, the
-  /// whole run 1.2–1.4×; docs/performance.md, eighth round).
+  /// of up to 8,192 samples (one tile). On larger ones every tile is first reconstructed on its
+  /// own, the tiles in parallel on Options::threads, with REF's passes over its samples and every
+  /// visit that would need a neighbour outside the tile left for later; then the passes over all
+  /// pending samples finish the seams. Tiles cannot influence each other in that first phase, so
+  /// the result does not depend on the thread count (docs/algorithm.md "Tiles"; 10^6 samples on
+  /// two cores: noise-free 0.57×, noisy 0.48× the time of one tile after another).
   tiled,
   reference,  ///< REF's passes over all pending points in index order.
 };
@@ -119,7 +122,9 @@ struct PhaseSeconds {
 struct Stats {
   std::string method;            ///< "fitconnect" or "hnn-crust"
   double seconds = 0.0;          ///< wall time of reconstruct()
-  std::uint64_t passes = 0;      ///< passes of the visit loop (Table 1 "# Iter")
+  /// Passes of the visit loop (Table 1 "# Iter"); with the tiled schedule on several tiles, the
+  /// most passes one tile took on its own plus the passes over all samples after them.
+  std::uint64_t passes = 0;
   std::uint64_t visits = 0;      ///< Visit(p) calls
   std::uint64_t fits = 0;        ///< circle fits computed
   std::uint64_t operations = 0;  ///< sum over visits of 1 + |L0| + |L1|

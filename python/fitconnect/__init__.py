@@ -163,7 +163,9 @@ def reconstruct(
             of its samples.
         schedule: the visit order of the FitConnect loop. ``"tiled"`` (the default) makes REF's
             passes tile by tile over spatial tiles of up to 8,192 points: the same result as
-            ``"reference"`` on inputs of up to 8,192 points, faster on large ones.
+            ``"reference"`` on inputs of up to 8,192 points; on larger ones the tiles are first
+            reconstructed on their own, in parallel, then their seams (faster, and the same
+            result for any ``threads``).
             ``"reference"``: REF's passes over all points in input order, for comparisons.
 
     Returns:

@@ -10,6 +10,7 @@ target_sources(fitconnect PRIVATE
   schedule.cpp
   connect.cpp
   pass_fits.cpp
+  tile_phase.cpp
   features.cpp
   curves.cpp
   hnn_crust.cpp

@@ -7,6 +7,7 @@
 
 #include "core/features.h"
 #include "core/pass_fits.h"
+#include "core/tile_phase.h"
 #include "core/geometry.h"
 #include "core/huge_pages.h"
 #include "core/parallel.h"
@@ -488,6 +489,14 @@ void visit(ConnectState& st, std::uint32_t p) {
   const bool exhausted = old != State::unvisited && knn.exhausted(st.index);
   const bool locally = old != State::unvisited && !exhausted && locally_exhausted(st, p);
   const bool grows = !exhausted && !locally;
+  // In the tile phase a visit that needs a neighbour the tile may not hold waits for the second
+  // phase, unvisited (tile_phase.h); exhaustion of the tile alone is not exhaustion either.
+  const std::size_t wanted = old == State::unvisited ? 2 : before + 1;
+  if (st.frontier && (exhausted || (grows && !st.frontier->may_grow(st, p, wanted)))) {
+    --st.counters.visits;
+    st.frontier->defer(st, p);
+    return;
+  }
   // The fit made ahead for this K(p), if any (withdrawn before K(p) changes; pass_fits.h).
   std::optional<PointFit> ready;
   if (st.ahead) ready = st.ahead->claim(p, !grows ? 0 : old == State::unvisited ? 2 : before + 1);
@@ -648,7 +657,8 @@ void check_invariants(const ConnectState& st, const char* where, bool deep) {
     if ((s == State::nonconforming || s == State::removed || s == State::unvisited) && deg != 0)
       fail("an unlinkable state holds a link");
     if (s == State::conforming && deg > 1) fail("a pending point with two links");
-    if (is_pending(s) != st.pending->contains(p)) fail("pending set out of step with the state");
+    if (is_pending(s) != st.pending->contains(p) && !(st.frontier && st.frontier->deferred(p)))
+      fail("pending set out of step with the state");
     // side_in() relies on the fit being a prefix of K(p): check it against the lists.
     if (deep) {
       const PointFit& f = st.fit[p];

@@ -150,6 +150,7 @@ class ReferrerLists {
 
 /// Everything the visit loop knows about the samples.
 class PassFits;
+class TileFrontier;
 
 struct ConnectState {
   /// `rank`/`unrank`: the permutation that defines index order (spatial_order.h); empty for the
@@ -178,6 +179,9 @@ struct ConnectState {
 
   std::span<const std::uint32_t> rank;  ///< internal index -> the index whose order counts
   PassFits* ahead = nullptr;  ///< fits made ahead on a helper thread (pass_fits.h), if any
+  /// In the tile phase (tile_phase.h), the state of one tile: visits that would take a neighbour
+  /// from outside it are deferred. Null otherwise.
+  TileFrontier* frontier = nullptr;
   /// Options::bound_open_ends: linked open ends stop growing at kOpenEndGrowthFloor and more.
   bool bound_open_ends = true;
   /// Options::remove_fit_outliers: a pending point whose new fit has it far outside

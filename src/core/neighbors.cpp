@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <nanoflann.hpp>
 #include <stdexcept>
 #include <utility>
@@ -84,12 +85,28 @@ struct NeighborIndex::Impl {
 NeighborIndex::NeighborIndex(std::span<const Point> points, std::span<const std::uint32_t> rank,
                              std::span<const std::uint32_t> unrank)
     : points_(points), rank_(rank), unrank_(unrank), impl_(std::make_unique<Impl>(points)) {}
+NeighborIndex::NeighborIndex(const NeighborIndex& whole, std::uint32_t offset, std::size_t count)
+    : whole_(&whole), offset_(offset), points_(whole.points().subspan(offset, count)) {}
+
+std::size_t NeighborIndex::into_view(std::uint32_t* list, std::size_t m) const {
+  for (std::size_t i = 0; i < m; ++i) {
+    if (list[i] < offset_ || list[i] - offset_ >= points_.size()) return i;
+    list[i] -= offset_;
+  }
+  return m;
+}
+
 NeighborIndex::~NeighborIndex() = default;
 NeighborIndex::NeighborIndex(NeighborIndex&&) noexcept = default;
 NeighborIndex& NeighborIndex::operator=(NeighborIndex&&) noexcept = default;
 
 std::vector<std::uint32_t> NeighborIndex::nearest(Point query, std::size_t k, double radius_hint,
                                                   double radius_step) const {
+  if (whole_) {
+    std::vector<std::uint32_t> out = whole_->nearest(query, k, radius_hint, radius_step);
+    out.resize(into_view(out.data(), out.size()));
+    return out;
+  }
   k = std::min(k, points_.size());
   if (k == 0) return {};
   if (k > kSmallQuery) return nearest_by_radius(query, k, radius_hint, radius_step);
@@ -217,6 +234,12 @@ std::vector<std::uint32_t> NeighborIndex::nearest_by_radius(Point query, std::si
 std::vector<std::uint32_t> NeighborIndex::nearest_others(std::uint32_t self, std::size_t k,
                                                          double radius_hint,
                                                          double radius_step) const {
+  if (whole_) {
+    std::vector<std::uint32_t> out =
+        whole_->nearest_others(offset_ + self, k, radius_hint, radius_step);
+    out.resize(into_view(out.data(), out.size()));
+    return out;
+  }
   const std::size_t n = points_.size();
   k = std::min(k, n > 0 ? n - 1 : 0);
   if (k == 0) return {};
@@ -227,6 +250,10 @@ std::vector<std::uint32_t> NeighborIndex::nearest_others(std::uint32_t self, std
 
 std::size_t NeighborIndex::nearest_others(std::uint32_t self, std::size_t k,
                                           std::span<std::uint32_t> out) const {
+  if (whole_) {
+    const std::size_t m = whole_->nearest_others(offset_ + self, k, out);
+    return into_view(out.data(), m);
+  }
   const std::size_t n = points_.size();
   k = std::min({k, n > 0 ? n - 1 : 0, out.size()});
   if (k == 0) return 0;
@@ -294,6 +321,13 @@ void GrowingNeighbors::borrow(std::span<const std::uint32_t> nearest) {
     throw std::logic_error("GrowingNeighbors::borrow: not empty");
   borrowed_ = nearest.data();
   borrowed_count_ = static_cast<std::uint32_t>(nearest.size());
+}
+
+void GrowingNeighbors::assign(std::vector<std::uint32_t>&& list) {
+  if (!own_.empty() || borrowed_count_ > 0)
+    throw std::logic_error("GrowingNeighbors::assign: not empty");
+  own_ = std::move(list);
+  size_ = static_cast<std::uint32_t>(own_.size());
 }
 
 bool GrowingNeighbors::grow(const NeighborIndex& index, std::uint32_t self) {

@@ -18,6 +18,11 @@ class NeighborIndex {
  public:
   explicit NeighborIndex(std::span<const Point> points, std::span<const std::uint32_t> rank = {},
                          std::span<const std::uint32_t> unrank = {});
+  /// A view of `whole`'s samples [offset, offset + count), numbered from 0 (the tile phase,
+  /// tile_phase.h). Its queries are whole's, renumbered, and each list ends before the first
+  /// sample outside the range: a prefix of the list the whole input has, maybe shorter than asked
+  /// for. `whole` must outlive the view.
+  NeighborIndex(const NeighborIndex& whole, std::uint32_t offset, std::size_t count);
   ~NeighborIndex();
   NeighborIndex(NeighborIndex&&) noexcept;
   NeighborIndex& operator=(NeighborIndex&&) noexcept;
@@ -53,7 +58,12 @@ class NeighborIndex {
   [[nodiscard]] std::uint32_t sample(std::uint32_t key) const {
     return unrank_.empty() ? key : unrank_[key];
   }
+  /// For a view: renumbers list[0, m) into the view and returns the length of the prefix that
+  /// lies inside it.
+  std::size_t into_view(std::uint32_t* list, std::size_t m) const;
   struct Impl;
+  const NeighborIndex* whole_ = nullptr;  // a view's index (impl_ is then empty)
+  std::uint32_t offset_ = 0;
   std::span<const Point> points_;
   std::span<const std::uint32_t> rank_, unrank_;
   std::unique_ptr<Impl> impl_;
@@ -98,6 +108,14 @@ class GrowingNeighbors {
   /// this list) as the cache, in place of an empty one: prefetch_neighbours() fills one buffer
   /// for all samples instead of a heap block per sample (docs/performance.md, 11th round).
   void borrow(std::span<const std::uint32_t> nearest);
+  /// borrow(), with all of `nearest` as K(p) (a list grown elsewhere: the tile phase, tile_phase.h).
+  void borrow_as_list(std::span<const std::uint32_t> nearest) {
+    borrow(nearest);
+    size_ = borrowed_count_;
+  }
+  /// Takes `list` (the sample's nearest neighbours, in order) as K(p) and its cache, in place of
+  /// an empty one (the tile phase, for lists longer than a borrowed slot).
+  void assign(std::vector<std::uint32_t>&& list);
 
  private:
   std::vector<std::uint32_t> own_;  // the cache once fetched here; sorted; first size_ are K(p)

@@ -19,6 +19,7 @@
 #include "core/neighbors.h"
 #include "core/parallel.h"
 #include "core/spatial_order.h"
+#include "core/tile_phase.h"
 #include "core/work_set.h"
 #include "fitconnect/fitconnect.h"
 
@@ -97,8 +98,17 @@ Connection run_fitconnect(const NeighborIndex& index, const SpatialOrder& order,
   st.bound_open_ends = options.bound_open_ends;
   st.remove_fit_outliers = options.remove_fit_outliers;
   const unsigned threads = resolve_threads(options.threads);
-  prefetch_neighbours(st, threads);
-  stats.phases.neighbours += lap(t);
+  TilePhaseCounters tile_phase;
+  if (tiled && order.tile_start.size() > 1) {
+    stats.phases.neighbours += lap(t);
+    // Every tile on its own first, in parallel (tile_phase.h), then the passes over all samples;
+    // the tiles' first neighbour lists are fetched there, and the time counts as the visits'.
+    tile_phase = run_tile_phase(st, order, threads, options.max_passes, options.max_operations,
+                                options.progress);
+  } else {
+    prefetch_neighbours(st, threads);
+    stats.phases.neighbours += lap(t);
+  }
   {
     // With a second core, each pass's fits are made ahead of its visits (same results).
     std::optional<PassFits> ahead;
@@ -108,13 +118,13 @@ Connection run_fitconnect(const NeighborIndex& index, const SpatialOrder& order,
     st.ahead = nullptr;
   }
   check_invariants(st, "reconstruction");
-  stats.passes = st.pending->passes() - (st.counters.stalled ? 1 : 0);
+  stats.passes = tile_phase.passes + st.pending->passes() - (st.counters.stalled ? 1 : 0);
   stats.visits = st.counters.visits;
   stats.fits = st.counters.fits;
   stats.operations = st.counters.operations;
   for (const GrowingNeighbors& k : st.knn)
     stats.largest_neighbourhood = std::max<std::uint64_t>(stats.largest_neighbourhood, k.size());
-  stats.pass_cap_hit = st.pending->cap_hit();
+  stats.pass_cap_hit = st.pending->cap_hit() || tile_phase.cap_hit;
   // Towards the output. The neighbour lists and R(q) are done with: free them
   // first, so that the blending's and the output's arrays can reuse their memory (at 10^6
   // samples each megabyte first touched costs milliseconds, docs/performance.md).
