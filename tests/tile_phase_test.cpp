@@ -141,4 +141,39 @@ TEST(TilePhase, ReconstructionsOfSeveralTilesStayCloseToTheTruth) {
   EXPECT_EQ(closed, 1u);
 }
 
+// Progress is reported from the calling thread while the tiles run, rising, and a
+// callback that throws (a caller cancelling the run) stops it with that exception, on one tile
+// and on several, on one thread and on two (the other thread's tile is finished and joined).
+TEST(TilePhase, ProgressRisesAndAThrowingCallbackStopsTheRun) {
+  struct Cancelled {};
+  const auto many = noisy_circle_at_random_angles(30000, 3 * 2 * std::numbers::pi / 30000, 7);
+  const auto one_tile = noisy_circle_at_random_angles(3000, 3 * 2 * std::numbers::pi / 3000, 7);
+  for (unsigned threads : {1u, 2u}) {
+    std::vector<double> seen;
+    Options o;
+    o.threads = threads;
+    o.progress = [&](double f) { seen.push_back(f); };
+    const Result r = reconstruct(many, o);
+    ASSERT_EQ(r.curves.size(), 1u);
+    ASSERT_GT(seen.size(), 3u);
+    for (std::size_t i = 0; i < seen.size(); ++i) {
+      EXPECT_GE(seen[i], 0.0);
+      EXPECT_LE(seen[i], 1.0);
+      // The settled share can fall back a little when a purge demotes settled samples.
+      if (i > 0) {
+        EXPECT_GE(seen[i], seen[i - 1] - 0.01) << "call " << i;
+      }
+    }
+    EXPECT_GT(seen.back(), 0.9);
+    for (const auto* pts : {&many, &one_tile}) {
+      int calls = 0;
+      o.progress = [&](double) {
+        if (++calls == 2) throw Cancelled{};
+      };
+      EXPECT_THROW((void)reconstruct(*pts, o), Cancelled)
+          << pts->size() << " samples, " << threads << " threads";
+    }
+  }
+}
+
 }  // namespace

@@ -111,6 +111,7 @@ TilePhaseCounters run_tile_phase(ConnectState& st, const SpatialOrder& order, un
   std::exception_ptr failure;
   std::atomic<bool> stop{false};
   bool over_limit = false;
+  std::exception_ptr interrupted;  // thrown by the progress callback
   auto work = [&](bool on_caller) {
     while (!stop.load(std::memory_order_relaxed)) {
       const std::size_t t = next.fetch_add(1);
@@ -144,8 +145,16 @@ TilePhaseCounters run_tile_phase(ConnectState& st, const SpatialOrder& order, un
           const std::lock_guard lock(shared);
           now = settled;
         }
-        progress(static_cast<double>(now) /
-                 static_cast<double>(std::max<std::size_t>(st.size(), 1)));
+        // A caller may stop a run by throwing from its progress callback: the other threads
+        // stop after their tile, and the exception goes on once they are joined.
+        try {
+          progress(static_cast<double>(now) /
+                   static_cast<double>(std::max<std::size_t>(st.size(), 1)));
+        } catch (...) {
+          const std::lock_guard lock(shared);
+          if (!interrupted) interrupted = std::current_exception();
+          stop = true;
+        }
       }
     }
   };
@@ -159,6 +168,7 @@ TilePhaseCounters run_tile_phase(ConnectState& st, const SpatialOrder& order, un
     });
   work(true);
   for (auto& th : pool) th.join();
+  if (interrupted) std::rethrow_exception(interrupted);
   if (failure) std::rethrow_exception(failure);
   // Whether the limit is passed does not depend on the threads (a tile alone, or all of them
   // together, fit more points than it allows); how far each tile got does, so it is not said.
