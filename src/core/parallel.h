@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -72,11 +73,15 @@ void parallel_for(std::size_t n, unsigned threads, Body&& body, std::size_t min_
   const int cpu = current_cpu();
   for (std::size_t i = 1; i < t; ++i) {
     const std::size_t b = i * chunk, e = std::min(n, b + chunk);
-    if (b < e)
+    if (b >= e) continue;
+    try {
       pool.emplace_back([&body, b, e, cpu] {
         leave_cpu(cpu);
         body(b, e);
       });
+    } catch (const std::system_error&) {
+      body(b, e);  // no thread to be had: this chunk here (the items are independent)
+    }
   }
   body(std::size_t{0}, std::min(n, chunk));
   for (auto& th : pool) th.join();

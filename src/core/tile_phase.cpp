@@ -6,6 +6,7 @@
 #include <exception>
 #include <mutex>
 #include <numeric>
+#include <system_error>
 #include <thread>
 
 #include "core/geometry.h"
@@ -161,11 +162,16 @@ TilePhaseCounters run_tile_phase(ConnectState& st, const SpatialOrder& order, un
   std::vector<std::thread> pool;
   const std::size_t helpers = std::min<std::size_t>(threads, tiles) - 1;
   const int cpu = current_cpu();
-  for (std::size_t i = 0; i < helpers; ++i)
-    pool.emplace_back([&work, cpu] {
-      leave_cpu(cpu);
-      work(false);
-    });
+  for (std::size_t i = 0; i < helpers; ++i) {
+    try {
+      pool.emplace_back([&work, cpu] {
+        leave_cpu(cpu);
+        work(false);
+      });
+    } catch (const std::system_error&) {
+      break;  // no thread to be had: fewer threads do the same work, with the same result
+    }
+  }
   work(true);
   for (auto& th : pool) th.join();
   if (interrupted) std::rethrow_exception(interrupted);
