@@ -134,6 +134,7 @@ def reconstruct(
     ref_open_ends: bool = False,
     ref_outliers: bool = False,
     schedule: str = "tiled",
+    threads: int = 0,
 ) -> Result:
     """Reconstructs the curves through a set of unordered 2D samples.
 
@@ -167,6 +168,8 @@ def reconstruct(
             reconstructed on their own, in parallel, then their seams (faster, and the same
             result for any ``threads``).
             ``"reference"``: REF's passes over all points in input order, for comparisons.
+        threads: how many threads a run may use (k-NN lists, the tiles, fits made ahead,
+            blending); 0 (the default) = all cores. The result is the same for any count.
 
     Returns:
         A Result: ``curves`` (list of Curve), per-sample arrays (``sample_class``, ``noise``,
@@ -204,6 +207,10 @@ def reconstruct(
         )
     if schedule not in SCHEDULES:
         raise ValueError(f"unknown schedule {schedule!r}; expected one of {SCHEDULES}")
+    if isinstance(threads, (bool, np.bool_)) or not isinstance(threads, (int, np.integer)):
+        raise TypeError(f"threads must be an int, got {type(threads).__name__}")
+    if not 0 <= threads <= 1024:
+        raise ValueError(f"threads must be between 0 (all cores) and 1024, got {threads}")
     return _core.reconstruct(
         _as_points(points),
         method,
@@ -213,6 +220,7 @@ def reconstruct(
         bool(ref_open_ends),
         bool(ref_outliers),
         schedule,
+        int(threads),
     )
 
 

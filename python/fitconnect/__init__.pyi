@@ -39,6 +39,7 @@ def reconstruct(
     ref_open_ends: bool = False,
     ref_outliers: bool = False,
     schedule: str = "tiled",
+    threads: int = 0,
 ) -> Result:
     """Reconstructs the curves through a set of unordered 2D samples ((N, 2) array-like)."""
 

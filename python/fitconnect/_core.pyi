@@ -83,6 +83,7 @@ def reconstruct(
     ref_open_ends: bool = False,
     ref_outliers: bool = False,
     schedule: str = "tiled",
+    threads: int = 0,
 ) -> Result:
     """Unchecked core call: points must be C-contiguous float64 of shape (N, 2)."""
 

@@ -81,7 +81,7 @@ py::array per_sample(PyResult& r, std::optional<py::array>& cache, F f) {
 
 PyResult run_reconstruct(const PointArray& points, const std::string& method, bool denoise,
                          std::uint64_t max_work, std::uint64_t max_passes, bool ref_open_ends,
-                         bool ref_outliers, const std::string& schedule) {
+                         bool ref_outliers, const std::string& schedule, unsigned threads) {
   if (points.ndim() != 2 || points.shape(1) != 2)
     throw InvalidInput("points must have shape (N, 2)");
   Options options;
@@ -92,6 +92,7 @@ PyResult run_reconstruct(const PointArray& points, const std::string& method, bo
   options.bound_open_ends = !ref_open_ends;
   options.remove_fit_outliers = !ref_outliers;
   options.schedule = parse_schedule(schedule);
+  options.threads = threads;
   const std::span<const Point> input(reinterpret_cast<const Point*>(points.data()),
                                      static_cast<std::size_t>(points.shape(0)));
   PyResult out;
@@ -630,9 +631,9 @@ void bind(py::module_& m) {
   m.def("reconstruct", &run_reconstruct, py::arg("points").noconvert(), py::arg("method"),
         py::arg("denoise"), py::arg("max_work") = 0, py::arg("max_passes") = Options{}.max_passes,
         py::arg("ref_open_ends") = false, py::arg("ref_outliers") = false,
-        py::arg("schedule") = "tiled",
+        py::arg("schedule") = "tiled", py::arg("threads") = 0u,
         "reconstruct(points, method, denoise, max_work=0, max_passes=99999, ref_open_ends=False, "
-        "ref_outliers=False, schedule='tiled') -> Result\n\n"
+        "ref_outliers=False, schedule='tiled', threads=0) -> Result\n\n"
         "The unchecked core call: points must be a C-contiguous float64 array of shape (N, 2). "
         "Use fitconnect.reconstruct(), which accepts any array-like and explains bad input.");
 

@@ -365,6 +365,38 @@ def test_schedule_reaches_the_core_and_is_checked():
         fitconnect.reconstruct(small, schedule=1)
 
 
+def test_several_tiles_give_the_same_result_on_any_thread_count():
+    # Over 8,192 points the tiles are first reconstructed on their own, in parallel: the result
+    # must not depend on how many threads run them (positions bit for bit, every sample's class).
+    rng = np.random.default_rng(8)
+    n = 25000
+    t = rng.uniform(0, 2 * np.pi, n)
+    noise = rng.uniform(0, 3 * 2 * np.pi / n, n)
+    a = rng.uniform(0, 2 * np.pi, n)
+    points = np.column_stack([np.cos(t) + noise * np.cos(a), np.sin(t) + noise * np.sin(a)])
+    # (This input is one of the rare noisy circles that come out as one open curve, its two
+    # ends side by side at -42 degrees, in every schedule; what matters here is that it is the
+    # same curve on every thread count.)
+    one = fitconnect.reconstruct(points, threads=1)
+    assert one.stats["tiles"] >= 3
+    assert len(one.curves) >= 1
+    for threads in (2, 3):
+        many = fitconnect.reconstruct(points, threads=threads)
+        assert many.stats["visits"] == one.stats["visits"]
+        assert len(many.curves) == len(one.curves)
+        for a, b in zip(many.curves, one.curves):
+            assert a.closed == b.closed
+            assert np.array_equal(a.indices, b.indices)
+            assert np.array_equal(a.points, b.points)
+        assert np.array_equal(many.sample_class, one.sample_class)
+        assert np.array_equal(many.noise, one.noise)
+        assert many.stats["threads"] == threads
+    with pytest.raises(TypeError, match="threads must be an int"):
+        fitconnect.reconstruct(points[:100], threads=1.5)
+    with pytest.raises(ValueError, match="threads must be between 0"):
+        fitconnect.reconstruct(points[:100], threads=-1)
+
+
 def test_max_passes_stops_the_loop_and_says_so():
     rng = np.random.default_rng(3)
     points = circle(300) + rng.uniform(-0.03, 0.03, size=(300, 2))  # noisy: several passes
