@@ -2,14 +2,12 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cmath>
 #include <exception>
 #include <mutex>
 #include <numeric>
 #include <system_error>
 #include <thread>
 
-#include "core/geometry.h"
 #include "core/parallel.h"
 #include "fitconnect/errors.h"
 

@@ -8,7 +8,7 @@
 // R(q) of a sample in it), tiles cannot influence each other, and the result does not depend on
 // how many threads run them or in which order. The merged state is a state of the visit loop
 // like any other (the invariants hold; it is checked), from which the usual passes go on.
-// docs/performance.md, twenty-fourth round; docs/algorithm.md (schedules).
+// docs/algorithm.md "Tiles on their own first, in parallel"; docs/performance.md, 24th round.
 #pragma once
 
 #include <cstdint>
