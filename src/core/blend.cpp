@@ -1,6 +1,9 @@
 #include "core/blend.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 
 #include "core/geometry.h"
 #include "core/huge_pages.h"
@@ -116,19 +119,40 @@ std::vector<Point> blend_positions(std::span<const Point> pts, const std::vector
       }
     }
   }, 1024);
-  for (std::uint32_t j = 0; j < n; ++j) {
-    const std::uint32_t i = sum_order.empty() ? j : sum_order[j];
-    std::size_t at = offset[i];
-    if (at == offset[i + 1]) continue;
-    for (int s = 0; s < 2; ++s)
-      for (std::uint32_t k : fit[i].side[static_cast<std::size_t>(s)]) {
-        if (has[at]) {
-          sum[k] = sum[k] + contribution[at];
-          weight[k] += 1.0;
-        }
-        ++at;
+  // The sums: each sample's contributions are added in ascending owner order (sum_order), so
+  // the samples are split into ranges, one per thread, and every thread walks the owners in that
+  // order but adds only into its own range, skipping owners whose fitted samples all lie outside
+  // it (reach[i], the smallest and largest of them). The same additions in the same order per
+  // sample as on one thread: bit-identical.
+  std::vector<std::array<std::uint32_t, 2>> reach =
+      large_vector<std::array<std::uint32_t, 2>>(n, std::array<std::uint32_t, 2>{1, 0});
+  parallel_for(n, threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      if (offset[i + 1] == offset[i]) continue;
+      std::uint32_t lo = UINT32_MAX, hi = 0;
+      for (std::uint32_t k : fit[i].side.all()) {
+        lo = std::min(lo, k);
+        hi = std::max(hi, k);
       }
-  }
+      reach[i] = {lo, hi};
+    }
+  });
+  parallel_for(n, threads, [&](std::size_t begin, std::size_t end) {
+    const auto lo = static_cast<std::uint32_t>(begin), hi = static_cast<std::uint32_t>(end);
+    for (std::uint32_t j = 0; j < n; ++j) {
+      const std::uint32_t i = sum_order.empty() ? j : sum_order[j];
+      if (reach[i][0] > reach[i][1] || reach[i][1] < lo || reach[i][0] >= hi) continue;
+      std::size_t at = offset[i];
+      for (int s = 0; s < 2; ++s)
+        for (std::uint32_t k : fit[i].side[static_cast<std::size_t>(s)]) {
+          if (has[at] && k >= lo && k < hi) {
+            sum[k] = sum[k] + contribution[at];
+            weight[k] += 1.0;
+          }
+          ++at;
+        }
+    }
+  });
   // 3. The mean of the contributions, or the raw sample.
   std::vector<Point> out = large_vector<Point>(n);
   parallel_for(n, threads, [&](std::size_t begin, std::size_t end) {
