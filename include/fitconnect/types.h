@@ -50,7 +50,9 @@ enum class SampleClass : std::uint8_t {
 struct Options {
   Method method = Method::fitconnect;  ///< the algorithm
   bool denoise = true;  ///< move output vertices onto the blended fits (paper §4.4)
-  std::uint64_t max_passes = 99999;  ///< safety net on the visit loop (REF's cap); Stats says if hit
+  /// Safety net on the visit loop (REF's cap); Stats says if hit. On inputs of several tiles it
+  /// bounds each tile's own passes and then the passes over all samples.
+  std::uint64_t max_passes = 99999;
   std::uint64_t max_points = 50'000'000;  ///< inputs larger than this are refused (InvalidInput)
   /// Work limit: once the fitted neighbourhoods add up to more points than this
   /// (Stats::operations), reconstruct() throws LimitExceeded instead of running on. 0 = none (the

@@ -489,9 +489,10 @@ void visit(ConnectState& st, std::uint32_t p) {
   const bool exhausted = old != State::unvisited && knn.exhausted(st.index);
   const bool locally = old != State::unvisited && !exhausted && locally_exhausted(st, p);
   const bool grows = !exhausted && !locally;
-  // In the tile phase a visit that needs a neighbour the tile may not hold waits for the second
-  // phase, unvisited (tile_phase.h); exhaustion of the tile alone is not exhaustion either.
-  const std::size_t wanted = old == State::unvisited ? 2 : before + 1;
+  const std::size_t wanted = old == State::unvisited ? 2 : before + 1;  // K(p)'s size after C
+  // In the tile phase a visit that needs a neighbour the tile may not hold is not made: p waits,
+  // unchanged, for the passes over all samples (tile_phase.h); nor is the tile's exhaustion the
+  // input's.
   if (st.frontier && (exhausted || (grows && !st.frontier->may_grow(st, p, wanted)))) {
     --st.counters.visits;
     st.frontier->defer(st, p);
@@ -499,7 +500,7 @@ void visit(ConnectState& st, std::uint32_t p) {
   }
   // The fit made ahead for this K(p), if any (withdrawn before K(p) changes; pass_fits.h).
   std::optional<PointFit> ready;
-  if (st.ahead) ready = st.ahead->claim(p, !grows ? 0 : old == State::unvisited ? 2 : before + 1);
+  if (st.ahead) ready = st.ahead->claim(p, grows ? wanted : 0);
   bool grew = false;
   if (old == State::unvisited) {
     knn.grow_to(st.index, p, 2);
