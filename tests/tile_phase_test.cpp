@@ -44,7 +44,8 @@ std::unique_ptr<Setup> tile_phase(const std::vector<Point>& input, unsigned thre
   s->st = std::make_unique<ConnectState>(
       *s->index, make_schedule(Schedule::tiled, input.size(), 99999, s->key, s->unkey),
       s->order.rank, s->order.unrank);
-  s->counters = run_tile_phase(*s->st, s->order, threads, 99999, 0, {});
+  s->counters =
+      run_tile_phase(*s->st, s->order, TiledOrder{s->key, s->unkey}, threads, 99999, 0, {});
   return s;
 }
 

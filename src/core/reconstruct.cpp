@@ -103,8 +103,8 @@ Connection run_fitconnect(const NeighborIndex& index, const SpatialOrder& order,
     stats.phases.neighbours += lap(t);
     // Every tile on its own first, in parallel (tile_phase.h), then the passes over all samples;
     // the tiles' first neighbour lists are fetched there, and the time counts as the visits'.
-    tile_phase = run_tile_phase(st, order, threads, options.max_passes, options.max_operations,
-                                options.progress);
+    tile_phase = run_tile_phase(st, order, TiledOrder{tiled_key, tiled_unkey}, threads,
+                                options.max_passes, options.max_operations, options.progress);
   } else {
     prefetch_neighbours(st, threads);
     stats.phases.neighbours += lap(t);

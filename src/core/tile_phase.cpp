@@ -4,7 +4,6 @@
 #include <atomic>
 #include <exception>
 #include <mutex>
-#include <numeric>
 #include <system_error>
 #include <thread>
 
@@ -34,16 +33,18 @@ struct TileRun {
 
 /// Reconstructs tile t on its own and copies its per-sample records into st (the tile's range
 /// only); the records shared between tiles (R(q)'s pool, U, the woken termini) under `shared`.
-TileRun run_tile(ConnectState& st, const SpatialOrder& order, std::size_t t,
-                 std::uint64_t max_passes, std::uint64_t max_operations, std::mutex& shared) {
+TileRun run_tile(ConnectState& st, const SpatialOrder& order, const TiledOrder& tiled,
+                 std::size_t t, std::uint64_t max_passes, std::uint64_t max_operations,
+                 std::mutex& shared) {
   const std::uint32_t b = order.tile_start[t], e = order.tile_end(t);
   const std::size_t m = e - b;
-  // The tile's order: its samples by the rank that orders them in the whole input.
+  // The tile's order, its samples by the rank that orders them in the whole input: the tiled
+  // visit order's keys of this tile, which are [b, e) (make_tiled_visit_order()).
   std::vector<std::uint32_t> lunrank(m), lrank(m);
-  std::iota(lunrank.begin(), lunrank.end(), 0u);
-  std::sort(lunrank.begin(), lunrank.end(),
-            [&](std::uint32_t x, std::uint32_t y) { return st.rank[b + x] < st.rank[b + y]; });
-  for (std::uint32_t k = 0; k < m; ++k) lrank[lunrank[k]] = k;
+  for (std::uint32_t k = 0; k < m; ++k) {
+    lrank[k] = tiled.key[b + k] - b;
+    lunrank[k] = tiled.unkey[b + k] - b;
+  }
   const NeighborIndex index(st.index, b, m);
   ConnectState ts(index, make_schedule(Schedule::reference, m, max_passes, lrank, lunrank), lrank,
                   lunrank);
@@ -95,7 +96,8 @@ TileRun run_tile(ConnectState& st, const SpatialOrder& order, std::size_t t,
 
 }  // namespace
 
-TilePhaseCounters run_tile_phase(ConnectState& st, const SpatialOrder& order, unsigned threads,
+TilePhaseCounters run_tile_phase(ConnectState& st, const SpatialOrder& order,
+                                 const TiledOrder& tiled, unsigned threads,
                                  std::uint64_t max_passes, std::uint64_t max_operations,
                                  const std::function<void(double)>& progress) {
   const std::size_t tiles = order.tile_start.size();
@@ -116,7 +118,7 @@ TilePhaseCounters run_tile_phase(ConnectState& st, const SpatialOrder& order, un
       const std::size_t t = next.fetch_add(1);
       if (t >= tiles) return;
       try {
-        const TileRun run = run_tile(st, order, t, max_passes, max_operations, shared);
+        const TileRun run = run_tile(st, order, tiled, t, max_passes, max_operations, shared);
         const std::lock_guard lock(shared);
         sums.visits += run.counters.visits;
         sums.fits += run.counters.fits;

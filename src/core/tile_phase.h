@@ -49,12 +49,20 @@ struct TilePhaseCounters {
   bool cap_hit = false;        ///< some tile stopped at the pass cap
 };
 
+/// The tiled visit order's keys (make_tiled_visit_order()): inside tile [b, e) they are [b, e),
+/// in the order of the samples' ranks.
+struct TiledOrder {
+  std::span<const std::uint32_t> key, unkey;
+};
+
 /// Runs the tile phase into `st`, a fresh state over all samples (`st.index` the whole tree,
-/// the samples in internal order, `order` their tiles and ranks): every tile's visits on up to
+/// the samples in internal order, `order` their tiles and ranks, `tiled` the keys that order
+/// each tile's visits): every tile's visits on up to
 /// `threads` threads, then their states copied into st (U left with the pending samples only).
 /// `progress` as in run_visit_loop() (called on the calling thread). Throws what a tile's visits
 /// throw (LimitExceeded with max_operations > 0, counted per tile).
-TilePhaseCounters run_tile_phase(ConnectState& st, const SpatialOrder& order, unsigned threads,
+TilePhaseCounters run_tile_phase(ConnectState& st, const SpatialOrder& order,
+                                 const TiledOrder& tiled, unsigned threads,
                                  std::uint64_t max_passes, std::uint64_t max_operations,
                                  const std::function<void(double)>& progress);
 
