@@ -56,6 +56,9 @@ std::vector<Point> blend_positions(std::span<const Point> pts, const std::vector
     offset[i + 1] = offset[i] + (state[i] == State::curve && fit[i].exists() ? fit[i].size() - 1 : 0);
   std::vector<Point> contribution = large_vector<Point>(offset[n]);
   std::vector<char> has = large_vector<char>(offset[n], char{0});
+  // The smallest and largest sample each owner contributes to ({1, 0}: none), for the sums.
+  std::vector<std::array<std::uint32_t, 2>> reach =
+      large_vector<std::array<std::uint32_t, 2>>(n, std::array<std::uint32_t, 2>{1, 0});
   parallel_for(n, threads, [&](std::size_t begin, std::size_t end) {
     for (std::size_t ii = begin; ii < end; ++ii) {
       const auto i = static_cast<std::uint32_t>(ii);
@@ -63,6 +66,12 @@ std::vector<Point> blend_positions(std::span<const Point> pts, const std::vector
       const PointFit& fi = fit[i];
       const CircleFit& gi = fi.circle;
       if (fi.side[0].empty() || fi.side[1].empty()) continue;
+      std::uint32_t first = UINT32_MAX, last = 0;
+      for (std::uint32_t k : fi.side.all()) {
+        first = std::min(first, k);
+        last = std::max(last, k);
+      }
+      reach[i] = {first, last};
       const double lo = gi.coordinate(pts[i], pts[fi.side[0].back()]);
       const double hi = gi.coordinate(pts[i], pts[fi.side[1].back()]);
       const double scale = gi.is_line ? std::max(hi - lo, 1e-300) : 1.0;
@@ -122,21 +131,8 @@ std::vector<Point> blend_positions(std::span<const Point> pts, const std::vector
   // The sums: each sample's contributions are added in ascending owner order (sum_order), so
   // the samples are split into ranges, one per thread, and every thread walks the owners in that
   // order but adds only into its own range, skipping owners whose fitted samples all lie outside
-  // it (reach[i], the smallest and largest of them). The same additions in the same order per
-  // sample as on one thread: bit-identical.
-  std::vector<std::array<std::uint32_t, 2>> reach =
-      large_vector<std::array<std::uint32_t, 2>>(n, std::array<std::uint32_t, 2>{1, 0});
-  parallel_for(n, threads, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) {
-      if (offset[i + 1] == offset[i]) continue;
-      std::uint32_t lo = UINT32_MAX, hi = 0;
-      for (std::uint32_t k : fit[i].side.all()) {
-        lo = std::min(lo, k);
-        hi = std::max(hi, k);
-      }
-      reach[i] = {lo, hi};
-    }
-  });
+  // it (reach[i]). The same additions in the same order per sample as on one thread:
+  // bit-identical.
   parallel_for(n, threads, [&](std::size_t begin, std::size_t end) {
     const auto lo = static_cast<std::uint32_t>(begin), hi = static_cast<std::uint32_t>(end);
     for (std::uint32_t j = 0; j < n; ++j) {
