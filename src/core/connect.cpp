@@ -477,7 +477,6 @@ bool is_consistent(const ConnectState& st, std::uint32_t n) {
 }
 
 void visit(ConnectState& st, std::uint32_t p) {
-  ++st.counters.visits;
   const State old = st.state[p];
   // B. Terminus candidate, judged on the current fit before growing.
   const std::uint32_t candidate_partner = terminus_candidate(st, p);
@@ -494,10 +493,10 @@ void visit(ConnectState& st, std::uint32_t p) {
   // unchanged, for the passes over all samples (tile_phase.h); nor is the tile's exhaustion the
   // input's.
   if (st.frontier && (exhausted || (grows && !st.frontier->may_grow(st, p, wanted)))) {
-    --st.counters.visits;
     st.frontier->defer(st, p);
     return;
   }
+  ++st.counters.visits;
   // The fit made ahead for this K(p), if any (withdrawn before K(p) changes; pass_fits.h).
   std::optional<PointFit> ready;
   if (st.ahead) ready = st.ahead->claim(p, grows ? wanted : 0);
