@@ -57,10 +57,11 @@ struct TiledOrder {
 
 /// Runs the tile phase into `st`, a fresh state over all samples (`st.index` the whole tree,
 /// the samples in internal order, `order` their tiles and ranks, `tiled` the keys that order
-/// each tile's visits): every tile's visits on up to
-/// `threads` threads, then their states copied into st (U left with the pending samples only).
-/// `progress` as in run_visit_loop() (called on the calling thread). Throws what a tile's visits
-/// throw (LimitExceeded with max_operations > 0, counted per tile).
+/// each tile's visits): every tile's visits on up to `threads` threads, then their states
+/// copied into st (U left with the pending samples only). `progress` as in run_visit_loop()
+/// (called on the calling thread; what it throws ends the run once the threads are joined).
+/// With max_operations > 0, throws LimitExceeded for the whole input once a tile alone or all
+/// of them together fit more points; otherwise what a tile's visits throw.
 TilePhaseCounters run_tile_phase(ConnectState& st, const SpatialOrder& order,
                                  const TiledOrder& tiled, unsigned threads,
                                  std::uint64_t max_passes, std::uint64_t max_operations,
