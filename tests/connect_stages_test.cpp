@@ -544,11 +544,59 @@ TEST(GrowthBounds, UnlinkedPointsStopAtTheFloorLinkedEndsAtTheCap) {
   EXPECT_EQ(visit_at(floor - 1, true, false), std::pair(floor, true));
   EXPECT_EQ(visit_at(floor, true, false), std::pair(floor, false));
   EXPECT_EQ(visit_at(floor, false, false), std::pair(floor + 1, true));
-  EXPECT_EQ(visit_at(floor, true, true), std::pair(floor + 1, true));
+  // Past kStepGrowthFrom a bounded run grows in steps (grown_size(), tested below).
+  EXPECT_EQ(visit_at(floor, true, true), std::pair(floor + floor / 16, true));
   EXPECT_EQ(visit_at(kGrowthCap - 1, true, true), std::pair(kGrowthCap, true));
   EXPECT_EQ(visit_at(kGrowthCap, true, true).first, kGrowthCap);
   EXPECT_FALSE(visit_at(kGrowthCap, true, true).second);
   EXPECT_EQ(visit_at(kGrowthCap, false, true).first, kGrowthCap + 1);
+}
+
+TEST(GrowthBounds, StepsAreOneUpToTheThresholdAndNeverJumpABound) {
+  for (std::size_t k = 2; k < 3 * kGrowthCap; ++k) {
+    SCOPED_TRACE(k);
+    EXPECT_EQ(grown_size(k, false), k + 1);  // REF's rule, always
+    const std::size_t next = grown_size(k, true);
+    if (k < kStepGrowthFrom) EXPECT_EQ(next, k + 1);
+    EXPECT_GT(next, k);
+    EXPECT_LE(next, k + k / 16 + 1);
+    for (const std::size_t bound : {kOpenEndGrowthFloor, kGrowthCap})
+      if (k < bound) EXPECT_LE(next, bound);  // each bound is met exactly on the way up
+  }
+  // The shared data files never grow past 578 neighbours: their runs stay REF's step by step.
+  EXPECT_GT(kStepGrowthFrom, 578u);
+}
+
+TEST(GrowthBounds, AVisitPastTheThresholdGrowsInOneStepAndFitsTheWholeNeighbourhood) {
+  const std::size_t n = 3000;
+  std::vector<Point> pts(n);
+  for (std::size_t i = 0; i < n; ++i) {  // a half circle, p in its middle
+    const double t = std::numbers::pi * static_cast<double>(i) / static_cast<double>(n - 1);
+    pts[i] = {std::cos(t), std::sin(t)};
+  }
+  const NeighborIndex index(pts);
+  const auto p = static_cast<std::uint32_t>(n / 2);
+  for (const std::size_t k : {kStepGrowthFrom - 1, kStepGrowthFrom, std::size_t{1000}}) {
+    SCOPED_TRACE(k);
+    ConnectState st(index, make_schedule(Schedule::reference, pts.size(), 10));
+    st.knn[p].grow_to(index, p, k);
+    st.fit[p] = make_fit(pts, p, st.knn[p].list());
+    st.set_state(p, State::nonconforming);  // keeps growing: no link, nothing settled around
+    for (std::uint32_t q = 0; q < n; ++q)
+      if (q != p) st.set_state(q, State::unvisited);
+    visit(st, p);
+    const std::size_t want = grown_size(k, true);
+    ASSERT_EQ(st.knn[p].size(), want);
+    EXPECT_EQ(st.fit[p].size(), want + 1);  // the refit holds p and all of the new K(p)
+    // K(p) is the whole input's want nearest, as a brute-force sort has them.
+    std::vector<std::pair<double, std::uint32_t>> by_distance;
+    for (std::uint32_t q = 0; q < n; ++q)
+      if (q != p) by_distance.push_back({squared_distance(pts[p], pts[q]), q});
+    std::sort(by_distance.begin(), by_distance.end());
+    const double last = by_distance[want - 1].first;
+    for (std::size_t j = 0; j < want; ++j)
+      EXPECT_LE(squared_distance(pts[p], pts[st.knn[p][j]]), last);
+  }
 }
 
 TEST(Segments, IntersectionIsAClosedSegmentTest) {

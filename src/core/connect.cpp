@@ -488,7 +488,11 @@ void visit(ConnectState& st, std::uint32_t p) {
   const bool exhausted = old != State::unvisited && knn.exhausted(st.index);
   const bool locally = old != State::unvisited && !exhausted && locally_exhausted(st, p);
   const bool grows = !exhausted && !locally;
-  const std::size_t wanted = old == State::unvisited ? 2 : before + 1;  // K(p)'s size after C
+  // K(p)'s size after C: no more than the others there are (a tile's own are not all there are:
+  // past them the visit waits, below).
+  const std::size_t grown = grown_size(before, st.bound_open_ends);
+  const std::size_t wanted =
+      old == State::unvisited ? 2 : st.frontier ? grown : std::min(grown, st.size() - 1);
   // In the tile phase a visit that needs a neighbour the tile may not hold is not made: p waits,
   // unchanged, for the passes over all samples (tile_phase.h); nor is the tile's exhaustion the
   // input's.
@@ -505,7 +509,8 @@ void visit(ConnectState& st, std::uint32_t p) {
     knn.grow_to(st.index, p, 2);
     grew = true;
   } else if (grows) {
-    grew = knn.grow(st.index, p);
+    knn.grow_to(st.index, p, wanted);
+    grew = true;  // not exhausted, so wanted > before
   }
   PointFit previous;
   if (grew) {

@@ -223,6 +223,23 @@ inline constexpr std::size_t kOpenEndGrowthFloor = 1024;
 /// past kGrowthCap (with Options::bound_open_ends): twice the floor, 3.5 times the largest
 /// neighbourhood on the paper's data (578, bot); only linked ends get there.
 inline constexpr std::size_t kGrowthCap = 2 * kOpenEndGrowthFloor;
+/// Where a visit starts to grow K(p) by more than one (with Options::bound_open_ends): above the
+/// largest neighbourhood of any shared data file (578, bot), so their runs are REF's step by step.
+inline constexpr std::size_t kStepGrowthFrom = 640;
+
+/// The size of K(p) after a visit that grows it (§5.4 C), not counting exhaustion: one more, as
+/// in REF; from kStepGrowthFrom on (bounded runs only) a sixteenth more, stopping at the floor and
+/// at the cap on the way, so that every bound is met exactly. Past 640 neighbours a point is an
+/// open end or an outlier on its way to a bound (docs/algorithm.md "Growth in steps"): growing one
+/// at a time, each fit of O(k) points, made them the bulk of all work on inputs with outliers
+/// (the spiral with 1 % outliers of 10^6: 85 % of the fitted points).
+inline std::size_t grown_size(std::size_t k, bool bounded) {
+  if (!bounded || k < kStepGrowthFrom) return k + 1;
+  std::size_t next = k + k / 16;
+  for (const std::size_t stop : {kOpenEndGrowthFloor, kGrowthCap})
+    if (k < stop && next > stop) next = stop;
+  return next;
+}
 
 /// True when q is in K(p), i.e. no farther from p than the last of K(p).
 bool holds_in_knn(const ConnectState& st, std::uint32_t p, std::uint32_t q);

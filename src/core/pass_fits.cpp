@@ -139,8 +139,9 @@ void PassFits::start_pass(ConnectState& st) {
   park();
   clear(now_);
   std::swap(last_, next_);  // the previous pass's guesses: taken below where they hold
-  // K grows by one per visit, so no point's fit in the next pass can exceed the largest yet by
-  // more than two: while that is below the threshold there is nothing to plan.
+  // K grows by one per visit (below kStepGrowthFrom, far above the threshold), so no point's fit
+  // in the next pass can exceed the largest yet by more than two: while that is below the
+  // threshold there is nothing to plan.
   if (largest_ + 3 < min_size_) {
     clear(last_);
     return;
@@ -151,12 +152,13 @@ void PassFits::start_pass(ConnectState& st) {
     if (plan->of.empty()) plan->of = large_vector<std::uint32_t>(samples_, kNone);
   st.pending->pending_in_order(order_);
   const std::size_t n = st.size();
-  // The size of K(q) after its visit in this pass (§5.4 C), if that visit refits (0 if not);
-  // after its visit in the next pass, if it is visited once in this one and stays pending, it is
-  // one more.
+  // The size K(q) grows to in a visit (grown_size(), clamped at the others there are); after its
+  // visit in this pass (§5.4 C), if that visit refits (0 if not); after its visit in the next
+  // pass, if it is visited once in this one and stays pending, after(that).
+  auto after = [&](std::size_t k) { return std::min(grown_size(k, st.bound_open_ends), n - 1); };
   auto size_now = [&](std::uint32_t q) -> std::size_t {
     if (st.state[q] == State::unvisited) return 2;
-    return st.knn[q].exhausted(st.index) ? 0 : st.knn[q].size() + 1;
+    return st.knn[q].exhausted(st.index) ? 0 : after(st.knn[q].size());
   };
   if (mode_ == Mode::helper_thread && !helper_.joinable()) {
     // No helper yet: plan only once there is enough work for one (small inputs never start it,
@@ -172,8 +174,10 @@ void PassFits::start_pass(ConnectState& st) {
   for (std::uint32_t q : order_) {
     const std::size_t size = size_now(q);
     if (size == 0) continue;
+    const bool exhausted_then = size + 1 >= n;  // K(q) holds every other sample after this pass
+    const std::size_t size_next = exhausted_then ? 0 : after(size);
     const bool now = size + 1 >= min_size_;
-    const bool next = size + 2 >= min_size_ && size + 1 < n;
+    const bool next = !exhausted_then && size_next + 1 >= min_size_;
     if (!now && !next) continue;
     // Last pass's guess for q, if it was made: its fetch of more neighbours, if it made one for
     // what is needed now, and its fit, if made for this size.
@@ -182,7 +186,7 @@ void PassFits::start_pass(ConnectState& st) {
                          !made_[last_.jobs[g].made]->failed
                      ? &last_.jobs[g]
                      : nullptr;
-    const std::size_t need = next ? size + 1 : size;
+    const std::size_t need = next ? size_next : size;
     if (guess && st.knn[q].needs_fetch(st.index, need)) {
       Made& m = *made_[guess->made];
       if (m.more_for == need) {
@@ -208,11 +212,11 @@ void PassFits::start_pass(ConnectState& st) {
       }
     }
     if (next) {
-      const std::uint32_t j = add(next_, q, static_cast<std::uint32_t>(size + 1), cache);
-      // If the guess holds, the next plan asks for one more neighbour than the guess fits
-      // (above): when the cache cannot give it, the helper fetches it after the fit.
-      const std::size_t then = size + 2;
-      if (then + 1 >= min_size_ && then < n && st.knn[q].needs_fetch(st.index, then)) {
+      const std::uint32_t j = add(next_, q, static_cast<std::uint32_t>(size_next), cache);
+      // If the guess holds, the next plan asks for more neighbours than the guess fits (above):
+      // when the cache cannot give them, the helper fetches them after the fit.
+      const std::size_t then = size_next + 1 < n ? after(size_next) : 0;
+      if (then > 0 && then + 1 >= min_size_ && st.knn[q].needs_fetch(st.index, then)) {
         Job& job = next_.jobs[j];
         job.fetch_for = static_cast<std::uint32_t>(then);
         made_[job.made]->more.reserve(GrowingNeighbors::fetch_count(st.index, then, cache.size()));

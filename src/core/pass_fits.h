@@ -3,7 +3,7 @@
 //
 // The visit loop is sequential: REF's order decides the curves (ALGORITHM.md §5.3). But the fit a
 // visit makes depends on nothing the loop changes: it is make_fit() of {p} ∪ K(p), and K(p) grows
-// only when p itself is visited, by one (§5.4 C). At the start of a pass, U is known, and nearly
+// only when p itself is visited, by one (§5.4 C; by grown_size() past 640 neighbours). At the start of a pass, U is known, and nearly
 // every point in it is visited once in that pass (on the paper's data and the noisy benchmarks,
 // visits per pass are within 3 % of |U| at its start). So a helper thread walks U in visit order
 // and fits each point with its next neighbourhood size, while the main thread visits; a visit
@@ -12,7 +12,7 @@
 // results are identical, bit for bit, with or without the helper.
 //
 // A pass ahead: each plan also holds the next pass's fits, guessing that each point is visited
-// once in this pass and stays pending (its K then one larger again), and the helper makes those
+// once in this pass and stays pending (its K then grown once more), and the helper makes those
 // first, then what the visits have not reached of this pass's. The next pass takes the guesses
 // that hold. Without them the helper started every pass together with the visits and, on the
 // paper's files, where a pass is 40-200 visits, mostly ran just behind them: the visit waited for
@@ -61,7 +61,7 @@ class PassFits {
 
   /// At the start of a pass, before its first visit (main thread): plans a fit for every point
   /// of U with its next neighbourhood size (taking those the previous pass guessed right), and a
-  /// guess at the next pass's, one larger. May extend neighbour caches (never K(p) itself).
+  /// guess at the next pass's, grown once more (grown_size()). May extend neighbour caches (never K(p) itself).
   void start_pass(ConnectState& st);
   /// At the start of visit(p), before K(p) changes: p's planned fit if it was made for the first
   /// `size` entries of K(p) (the size after this visit's growth). Either way p's plan is
