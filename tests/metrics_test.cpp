@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "fitconnect/metrics.h"
-#include "metrics/segment_grid.h"
+#include "metrics/segment_index.h"
 #include "shapes.h"
 
 namespace fitconnect {
@@ -26,7 +26,7 @@ Curve make_curve(std::vector<Point> p, bool closed) {
 
 Polyline dense_circle(std::size_t n, double r = 1.0) { return {test::circle(n, r), true}; }
 
-TEST(SegmentGrid, MatchesBruteForce) {
+TEST(SegmentIndex, MatchesBruteForce) {
   for (std::size_t n : {0u, 1u, 2u, 7u, 100u, 2000u}) {
     std::mt19937_64 rng(n + 3);
     std::vector<Point> a, b;
@@ -37,13 +37,40 @@ TEST(SegmentGrid, MatchesBruteForce) {
       const double len = i % 17 == 0 ? 4.0 : 0.1;
       b.push_back({p.x + len * (test::uniform01(rng) - 0.5), p.y + len * (test::uniform01(rng) - 0.5)});
     }
-    const detail::SegmentGrid grid(a, b);
+    const detail::SegmentIndex grid(a, b);
     for (int q = 0; q < 300; ++q) {
       const Point x{test::uniform01(rng) * 30 - 10, test::uniform01(rng) * 20 - 8};
       double brute = std::numeric_limits<double>::infinity();
       for (std::size_t i = 0; i < n; ++i) brute = std::min(brute, detail::point_segment(x, a[i], b[i]).distance);
       EXPECT_EQ(grid.nearest(x).distance, brute) << "n=" << n;
     }
+  }
+}
+
+TEST(SegmentIndex, FarQueriesOnADenseCurveMatchBruteForceIncludingTies) {
+  // A dense circle gives a fine grid of many levels; queries from on the curve to far outside
+  // settle at ever coarser levels, and must still give the exact nearest, ties to the smaller
+  // index (the centre is equally far from every segment's middle, but not from the segments).
+  const std::vector<Point> ring = test::circle(20000, 1.0);
+  std::vector<Point> a(ring), b(ring.size());
+  for (std::size_t i = 0; i < ring.size(); ++i) b[i] = ring[(i + 1) % ring.size()];
+  a.push_back({0.5, 0.5}), b.push_back({0.5, 0.5});  // a point segment, duplicated below
+  a.push_back({0.5, 0.5}), b.push_back({0.5, 0.5});
+  const detail::SegmentIndex grid(a, b);
+  std::mt19937_64 rng(11);
+  for (int q = 0; q < 400; ++q) {
+    const double r = q < 100 ? 1.0 + 0.01 * (test::uniform01(rng) - 0.5)
+                             : std::pow(10.0, 3 * test::uniform01(rng) - 1.5);
+    const double t = 2 * std::numbers::pi * test::uniform01(rng);
+    const Point x = q == 0 ? Point{0.5, 0.5} : Point{r * std::cos(t), r * std::sin(t)};
+    detail::NearestSegment brute;
+    for (std::uint32_t i = 0; i < a.size(); ++i) {
+      const double d = detail::point_segment(x, a[i], b[i]).distance;
+      if (d < brute.distance) brute.distance = d, brute.segment = i;
+    }
+    const detail::NearestSegment got = grid.nearest(x);
+    EXPECT_EQ(got.distance, brute.distance) << "query " << q << " at radius " << r;
+    EXPECT_EQ(got.segment, brute.segment) << "query " << q;
   }
 }
 

@@ -1,5 +1,5 @@
 # metrics module: error measures against circles and ground-truth polylines, eval scoring.
 target_sources(fitconnect PRIVATE
-  segment_grid.cpp
+  segment_index.cpp
   metrics.cpp
 )

@@ -12,7 +12,7 @@
 
 #include "core/geometry.h"
 #include "fitconnect/errors.h"
-#include "metrics/segment_grid.h"
+#include "metrics/segment_index.h"
 
 namespace fitconnect {
 namespace {
@@ -21,7 +21,7 @@ using detail::distance;
 using detail::operator+;
 using detail::operator-;
 using detail::operator*;
-using detail::SegmentGrid;
+using detail::SegmentIndex;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -98,7 +98,7 @@ double polyline_length(const std::vector<Point>& p, bool closed) {
 /// A grid over the edges of polylines, remembering which polyline each edge belongs to. A
 /// single-point polyline becomes one zero-length edge so that it still has a distance.
 struct EdgeSet {
-  SegmentGrid grid;
+  SegmentIndex grid;
   std::vector<std::uint32_t> owner;
 };
 
@@ -117,7 +117,7 @@ EdgeSet make_edges(const Range& curves, GetPoints points_of, GetClosed closed_of
     }
     ++index;
   }
-  set.grid = SegmentGrid(std::move(a), std::move(b));
+  set.grid = SegmentIndex(std::move(a), std::move(b));
   return set;
 }
 

@@ -7,7 +7,7 @@
 
 #include "core/geometry.h"
 #include "fitconnect/sample.h"
-#include "metrics/segment_grid.h"
+#include "metrics/segment_index.h"
 
 namespace fitconnect {
 namespace {
@@ -259,7 +259,7 @@ std::vector<std::vector<double>> local_feature_size(std::span<const Polyline> cu
     if (best[0] < diag) centres.push_back(p + best[0] * n);
     if (best[1] < diag) centres.push_back(p - best[1] * n);
   }
-  const detail::SegmentGrid grid(centres, centres);
+  const detail::SegmentIndex grid(centres, centres);
   const double floor = 1e-4 * diag;
   std::vector<double> lfs(np);
   for (std::size_t i = 0; i < np; ++i) lfs[i] = std::clamp(grid.nearest(pts[i]).distance, floor, diag);
