@@ -557,11 +557,17 @@ TEST(GrowthBounds, StepsAreOneUpToTheThresholdAndNeverJumpABound) {
     SCOPED_TRACE(k);
     EXPECT_EQ(grown_size(k, false), k + 1);  // REF's rule, always
     const std::size_t next = grown_size(k, true);
-    if (k < kStepGrowthFrom) EXPECT_EQ(next, k + 1);
+    if (k < kStepGrowthFrom) {
+      EXPECT_EQ(next, k + 1);
+    }
     EXPECT_GT(next, k);
     EXPECT_LE(next, k + k / 16 + 1);
-    for (const std::size_t bound : {kOpenEndGrowthFloor, kGrowthCap})
-      if (k < bound) EXPECT_LE(next, bound);  // each bound is met exactly on the way up
+    // Never past a bound from below it, so growth meets each bound exactly on the way up.
+    for (const std::size_t bound : {kOpenEndGrowthFloor, kGrowthCap}) {
+      if (k < bound) {
+        EXPECT_LE(next, bound);
+      }
+    }
   }
   // The shared data files never grow past 578 neighbours: their runs stay REF's step by step.
   EXPECT_GT(kStepGrowthFrom, 578u);

@@ -142,7 +142,7 @@ TEST(TilePhase, ReconstructionsOfSeveralTilesStayCloseToTheTruth) {
   EXPECT_EQ(closed, 1u);
 }
 
-// Progress is reported from the calling thread while the tiles run, rising, and a
+// Progress is reported from the calling thread while the tiles run, never falling, and a
 // callback that throws (a caller cancelling the run) stops it with that exception, on one tile
 // and on several, on one thread and on two (the other thread's tile is finished and joined).
 TEST(TilePhase, ProgressRisesAndAThrowingCallbackStopsTheRun) {
@@ -160,9 +160,10 @@ TEST(TilePhase, ProgressRisesAndAThrowingCallbackStopsTheRun) {
     for (std::size_t i = 0; i < seen.size(); ++i) {
       EXPECT_GE(seen[i], 0.0);
       EXPECT_LE(seen[i], 1.0);
-      // The settled share can fall back a little when a purge demotes settled samples.
+      // The settled share can fall back a little when a purge demotes settled samples; what
+      // the caller sees never does.
       if (i > 0) {
-        EXPECT_GE(seen[i], seen[i - 1] - 0.01) << "call " << i;
+        EXPECT_GE(seen[i], seen[i - 1]) << "call " << i;
       }
     }
     EXPECT_GT(seen.back(), 0.9);

@@ -76,7 +76,8 @@ struct Options {
   /// curves of their own; never the case on the paper's data (no shared file changes).
   /// false: REF's rules (for comparison).
   bool remove_fit_outliers = true;
-  /// Called now and then with the fraction of samples settled (0..1), from the calling thread.
+  /// Called now and then with the fraction of samples settled (0..1), from the calling thread;
+  /// never lower than the call before (the highest share so far). May throw to stop the run.
   std::function<void(double)> progress;
 };
 

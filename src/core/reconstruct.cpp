@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <optional>
 
 #include "core/blend.h"
@@ -98,13 +99,21 @@ Connection run_fitconnect(const NeighborIndex& index, const SpatialOrder& order,
   st.bound_open_ends = options.bound_open_ends;
   st.remove_fit_outliers = options.remove_fit_outliers;
   const unsigned threads = resolve_threads(options.threads);
+  // The settled share can fall back a little (a purge makes settled samples pending again); a
+  // progress display should not, so the caller sees the highest share so far.
+  std::function<void(double)> progress;
+  if (options.progress)
+    progress = [&options, shown = 0.0](double settled) mutable {
+      shown = std::max(shown, settled);
+      options.progress(shown);
+    };
   TilePhaseCounters tile_phase;
   if (tiled && order.tile_start.size() > 1) {
     stats.phases.neighbours += lap(t);
     // Every tile on its own first, in parallel (tile_phase.h), then the passes over all samples;
     // the tiles' first neighbour lists are fetched there, and the time counts as the visits'.
     tile_phase = run_tile_phase(st, order, TiledOrder{tiled_key, tiled_unkey}, threads,
-                                options.max_passes, options.max_operations, options.progress);
+                                options.max_passes, options.max_operations, progress);
   } else {
     prefetch_neighbours(st, threads);
     stats.phases.neighbours += lap(t);
@@ -113,7 +122,7 @@ Connection run_fitconnect(const NeighborIndex& index, const SpatialOrder& order,
     // With a second core, each pass's fits are made ahead of its visits (same results).
     std::optional<PassFits> ahead;
     if (threads > 1) st.ahead = &ahead.emplace(st);
-    run_visit_loop(st, options.progress, options.max_operations);
+    run_visit_loop(st, progress, options.max_operations);
     if (ahead) ahead->finish();
     st.ahead = nullptr;
   }
