@@ -43,6 +43,26 @@ TEST(ParallelFor, CoversTheRangeOnceInDisjointChunks) {
 }
 
 #if defined(__linux__)
+TEST(UsableCpus, CountsTheAffinityMaskNotTheCpusOnline) {
+  EXPECT_GE(usable_cpus(), 1u);
+  EXPECT_EQ(resolve_threads(0), usable_cpus());  // nothing changed this process's mask
+  EXPECT_EQ(resolve_threads(3), 3u);
+#if defined(__linux__)
+  // A thread pinned to one CPU (as `taskset -c N` pins a process) may use that one only.
+  unsigned pinned = 0;
+  bool set = false;
+  std::thread([&] {
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    CPU_SET(sched_getcpu(), &one);
+    set = sched_setaffinity(0, sizeof one, &one) == 0;
+    pinned = usable_cpus();
+  }).join();
+  if (!set) GTEST_SKIP() << "sched_setaffinity refused here";
+  EXPECT_EQ(pinned, 1u);
+#endif
+}
+
 TEST(LeaveCpu, MovesANewThreadOffTheSpawnersCpuAndRestoresItsCpuSet) {
   cpu_set_t allowed;
   CPU_ZERO(&allowed);

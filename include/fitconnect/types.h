@@ -59,7 +59,7 @@ struct Options {
   /// default). A deterministic bound on time for inputs that are not curve samples (filled areas,
   /// grids), where FitConnect's neighbourhoods grow without end in sight.
   std::uint64_t max_operations = 0;
-  unsigned threads = 0;  ///< worker threads for the parallel stages; 0 = all cores
+  unsigned threads = 0;  ///< worker threads for the parallel stages; 0 = all the CPUs the process may use
   Schedule schedule = Schedule::tiled;  ///< visit order of the FitConnect loop
   /// Bound the growth of open curve ends at 1,024 neighbours and clear what blocks them (noise
   /// loops, termini out of reach; docs/algorithm.md "Blocked open ends"), keep groups of

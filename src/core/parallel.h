@@ -14,16 +14,29 @@
 
 namespace fitconnect::detail {
 
-/// The thread count for Options::threads (0 = all cores).
-/// The core count is read once per process: std::thread::hardware_concurrency() reads /sys on
-/// every call (6.7 µs here, a fifth of a 20-sample reconstruction; docs/performance.md, eleventh
-/// round).
+/// The CPUs the calling thread may run on: its affinity mask (taskset, a container's cpuset),
+/// which std::thread::hardware_concurrency() ignores (it counts the CPUs online, so a run pinned
+/// to one CPU started two threads there). One system call instead of hardware_concurrency()'s
+/// three on /sys (first call in a process 20-35 against 60-95 µs here, a tenth of a 100-sample
+/// reconstruction).
+inline unsigned usable_cpus() {
+#if defined(__linux__)
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  // Fails (EINVAL) only on machines of more than CPU_SETSIZE (1024) CPUs: counted as below.
+  if (sched_getaffinity(0, sizeof set, &set) == 0) {
+    if (const int n = CPU_COUNT(&set); n > 0) return static_cast<unsigned>(n);
+  }
+#endif
+  const unsigned hw = std::thread::hardware_concurrency();
+  return hw > 0 ? hw : 1;
+}
+
+/// The thread count for Options::threads (0 = all the CPUs the process may use, usable_cpus()).
+/// Read once per process, at the first call (docs/performance.md, eleventh round).
 inline unsigned resolve_threads(unsigned requested) {
   if (requested > 0) return requested;
-  static const unsigned cores = [] {
-    const unsigned hw = std::thread::hardware_concurrency();
-    return hw > 0 ? hw : 1;
-  }();
+  static const unsigned cores = usable_cpus();
   return cores;
 }
 
