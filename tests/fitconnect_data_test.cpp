@@ -8,6 +8,7 @@
 
 #include "fitconnect/fitconnect.h"
 #include "fitconnect/io.h"
+#include "core/connect.h"
 #include "manifold_check.h"
 
 namespace fs = std::filesystem;
@@ -237,15 +238,16 @@ std::size_t expect_same_curves_on_every_shared_file(const Options& ref, Extra ex
 }
 
 // The growth bounds (Options::bound_open_ends: the 1,024 floor, the 2,048 cap, outlier groups that
-// stop waiting for each other) are for inputs larger and noisier than the paper's: on every shared
-// file no neighbourhood comes near the floor, and the curves are exactly those of REF's rule.
+// stop waiting for each other, growth in steps past 640) are for inputs larger and noisier than the
+// paper's: on every shared file no neighbourhood reaches the steps (so each K grows one by one, as
+// REF's), and the curves are exactly those of REF's rule.
 TEST(SharedData, GrowthBoundsNeverChangeTheCurves) {
   if (!fs::exists(kData / "paper")) GTEST_SKIP() << "shared data not found at " << kData.string();
   Options ref;
   ref.bound_open_ends = false;
   const std::size_t files = expect_same_curves_on_every_shared_file(
       ref, [](const std::string& name, const Result& r, const Result& r_ref) {
-        EXPECT_LT(r.stats.largest_neighbourhood, 1024u) << name;
+        EXPECT_LT(r.stats.largest_neighbourhood, detail::kStepGrowthFrom) << name;
         EXPECT_EQ(r.stats.largest_neighbourhood, r_ref.stats.largest_neighbourhood) << name;
       });
   EXPECT_GE(files, 25u);
