@@ -25,7 +25,7 @@ import json
 import math
 import numbers
 import os
-from typing import Any, Iterable, Sequence, Union
+from typing import Any, Callable, Iterable, Sequence, Union
 
 import numpy as np
 
@@ -135,6 +135,7 @@ def reconstruct(
     ref_outliers: bool = False,
     schedule: str = "tiled",
     threads: int = 0,
+    progress: Callable[[float], Any] | None = None,
 ) -> Result:
     """Reconstructs the curves through a set of unordered 2D samples.
 
@@ -170,6 +171,11 @@ def reconstruct(
             ``"reference"``: REF's passes over all points in input order, for comparisons.
         threads: how many threads a run may use (k-NN lists, the tiles, fits made ahead,
             blending); 0 (the default) = all cores. The result is the same for any count.
+        progress: called now and then (at each pass, and as spatial tiles finish) from the
+            calling thread with the share of samples settled so far, a float in [0, 1] that
+            never decreases. An exception it raises stops the run and is raised by
+            reconstruct(). Ctrl-C (KeyboardInterrupt) stops a run at those moments too, with or
+            without a callback.
 
     Returns:
         A Result: ``curves`` (list of Curve), per-sample arrays (``sample_class``, ``noise``,
@@ -211,6 +217,8 @@ def reconstruct(
         raise TypeError(f"threads must be an int, got {type(threads).__name__}")
     if not 0 <= threads <= 1024:
         raise ValueError(f"threads must be between 0 (all cores) and 1024, got {threads}")
+    if progress is not None and not callable(progress):
+        raise TypeError(f"progress must be callable or None, got {type(progress).__name__}")
     return _core.reconstruct(
         _as_points(points),
         method,
@@ -221,6 +229,7 @@ def reconstruct(
         bool(ref_outliers),
         schedule,
         int(threads),
+        progress,
     )
 
 

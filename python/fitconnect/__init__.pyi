@@ -2,7 +2,7 @@
 
 import enum
 import os
-from typing import Any, Iterable, Sequence, Union
+from typing import Any, Callable, Iterable, Sequence, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -40,6 +40,7 @@ def reconstruct(
     ref_outliers: bool = False,
     schedule: str = "tiled",
     threads: int = 0,
+    progress: Callable[[float], Any] | None = None,
 ) -> Result:
     """Reconstructs the curves through a set of unordered 2D samples ((N, 2) array-like)."""
 

@@ -1,7 +1,7 @@
 """Type stubs of the compiled module fitconnect._core (use the fitconnect package instead)."""
 
 import os
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 import numpy.typing as npt
@@ -84,6 +84,7 @@ def reconstruct(
     ref_outliers: bool = False,
     schedule: str = "tiled",
     threads: int = 0,
+    progress: Callable[[float], Any] | None = None,
 ) -> Result:
     """Unchecked core call: points must be C-contiguous float64 of shape (N, 2)."""
 

@@ -81,7 +81,8 @@ py::array per_sample(PyResult& r, std::optional<py::array>& cache, F f) {
 
 PyResult run_reconstruct(const PointArray& points, const std::string& method, bool denoise,
                          std::uint64_t max_work, std::uint64_t max_passes, bool ref_open_ends,
-                         bool ref_outliers, const std::string& schedule, unsigned threads) {
+                         bool ref_outliers, const std::string& schedule, unsigned threads,
+                         const py::object& progress) {
   if (points.ndim() != 2 || points.shape(1) != 2)
     throw InvalidInput("points must have shape (N, 2)");
   Options options;
@@ -93,6 +94,15 @@ PyResult run_reconstruct(const PointArray& points, const std::string& method, bo
   options.remove_fit_outliers = !ref_outliers;
   options.schedule = parse_schedule(schedule);
   options.threads = threads;
+  // The library reports progress from this thread, which has released the GIL: take it back to
+  // let a pending Ctrl-C (KeyboardInterrupt) stop the run, and to call the caller's callback.
+  // Either raising leaves the library by the exception, which comes back here as the original
+  // Python exception (tile_phase.h: the other threads finish their tile and are joined first).
+  options.progress = [&progress](double settled) {
+    const py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+    if (!progress.is_none()) progress(settled);
+  };
   const std::span<const Point> input(reinterpret_cast<const Point*>(points.data()),
                                      static_cast<std::size_t>(points.shape(0)));
   PyResult out;
@@ -631,9 +641,9 @@ void bind(py::module_& m) {
   m.def("reconstruct", &run_reconstruct, py::arg("points").noconvert(), py::arg("method"),
         py::arg("denoise"), py::arg("max_work") = 0, py::arg("max_passes") = Options{}.max_passes,
         py::arg("ref_open_ends") = false, py::arg("ref_outliers") = false,
-        py::arg("schedule") = "tiled", py::arg("threads") = 0u,
+        py::arg("schedule") = "tiled", py::arg("threads") = 0u, py::arg("progress") = py::none(),
         "reconstruct(points, method, denoise, max_work=0, max_passes=99999, ref_open_ends=False, "
-        "ref_outliers=False, schedule='tiled', threads=0) -> Result\n\n"
+        "ref_outliers=False, schedule='tiled', threads=0, progress=None) -> Result\n\n"
         "The unchecked core call: points must be a C-contiguous float64 array of shape (N, 2). "
         "Use fitconnect.reconstruct(), which accepts any array-like and explains bad input.");
 

@@ -94,6 +94,7 @@ def test_reconstruct_signature_is_keyword_only_after_points():
         "ref_outliers",
         "schedule",
         "threads",
+        "progress",
     ]
     assert sig.parameters["method"].kind is inspect.Parameter.KEYWORD_ONLY
     assert sig.parameters["max_work"].kind is inspect.Parameter.KEYWORD_ONLY

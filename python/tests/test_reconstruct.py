@@ -397,6 +397,72 @@ def test_several_tiles_give_the_same_result_on_any_thread_count():
         fitconnect.reconstruct(points[:100], threads=-1)
 
 
+def _noisy_circle(n, seed):
+    rng = np.random.default_rng(seed)
+    t = rng.uniform(0, 2 * np.pi, n)
+    noise = rng.uniform(0, 3 * 2 * np.pi / n, n)
+    a = rng.uniform(0, 2 * np.pi, n)
+    return np.column_stack([np.cos(t) + noise * np.cos(a), np.sin(t) + noise * np.sin(a)])
+
+
+def test_progress_rises_and_an_exception_from_it_stops_the_run():
+    # One tile and several: the callback runs on the calling thread, its shares never fall, and
+    # whatever it raises comes out of reconstruct() as itself.
+    for n in (3000, 25000):
+        points = _noisy_circle(n, 5)
+        seen, callers = [], set()
+
+        def record(share):
+            seen.append(share)
+            callers.add(threading.get_ident())
+
+        result = fitconnect.reconstruct(points, progress=record)
+        assert len(result.curves) >= 1
+        assert len(seen) >= 3, n
+        assert all(0.0 <= s <= 1.0 for s in seen)
+        assert all(b >= a for a, b in zip(seen, seen[1:])), n
+        assert seen[-1] > 0.9
+        assert callers == {threading.get_ident()}
+
+        class Cancelled(Exception):
+            pass
+
+        calls = []
+
+        def cancel(share):
+            calls.append(share)
+            if len(calls) == 2:
+                raise Cancelled("enough")
+
+        with pytest.raises(Cancelled, match="enough"):
+            fitconnect.reconstruct(points, progress=cancel)
+        assert len(calls) == 2  # not called again once it raised
+    with pytest.raises(TypeError, match="progress must be callable"):
+        fitconnect.reconstruct(circle(20), progress=1)
+
+
+def test_ctrl_c_stops_a_long_run():
+    # SIGINT while the library runs (the GIL released) becomes KeyboardInterrupt at its next
+    # progress report, without a callback, long before the run would end.
+    import os
+    import signal
+    import time
+
+    if not hasattr(signal, "SIGINT") or threading.current_thread() is not threading.main_thread():
+        pytest.skip("needs SIGINT delivered to the main thread")
+    points = _noisy_circle(1_000_000, 6)
+    timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
+    start = time.monotonic()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            fitconnect.reconstruct(points)
+    finally:
+        timer.cancel()
+    # The whole run takes 3 s or more here; an interrupted one stops at its next pass.
+    assert time.monotonic() - start < 2.5
+
+
 def test_max_passes_stops_the_loop_and_says_so():
     rng = np.random.default_rng(3)
     points = circle(300) + rng.uniform(-0.03, 0.03, size=(300, 2))  # noisy: several passes
