@@ -132,6 +132,25 @@ TEST(ReserveHeap, GrowsTheHeapOnceOnHugePagesAndTheNextAllocationsLieThere) {
   EXPECT_EQ(heap_end(), end);
 }
 
+// What a run leaves allocated (scratch buffers kept per thread, the caller's results) takes a
+// little of the reserve for good. The next call, before the next run, must still find the heap
+// free enough and grow nothing: growing puts a filler over the free heap, so every run would
+// start on fresh memory (a 2 MB page to clear, 0.1-3 ms on this kind of machine).
+TEST(ReserveHeap, ARunThatKeepsALittleOfTheReserveDoesNotMakeTheNextCallGrowIt) {
+  const auto mode = thp_mode();
+  if (!kGlibcMalloc || !mode || *mode == "never")
+    GTEST_SKIP() << "needs glibc's malloc and transparent huge pages";
+  const std::size_t points = 300;  // the 16 MB floor: 18 MB
+  ASSERT_GT(reserve_heap(points), 0u);
+  const void* const end = heap_end();
+  std::vector<std::unique_ptr<char[]>> kept;
+  for (int i = 0; i < 8; ++i) kept.emplace_back(new char[std::size_t{256} << 10]);  // 2 MB
+  EXPECT_EQ(reserve_heap(points), 0u) << "grown again for 2 MB still held";
+  EXPECT_EQ(heap_end(), end);
+  // A much larger input still gets its reserve.
+  EXPECT_GT(reserve_heap(100'000), 0u);
+}
+
 /// Whether the 4 KB page holding address a is resident (mincore); nullopt where unknown.
 std::optional<bool> resident(const void* a) {
 #if defined(__GLIBC__)
