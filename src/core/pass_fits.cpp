@@ -75,6 +75,12 @@ std::uint32_t PassFits::add(Plan& plan, std::uint32_t p, std::uint32_t size,
       made = free_made_.back();
       free_made_.pop_back();
     }
+    // The side lists' storage, sized here on the main thread, so that the helper fills it
+    // within its capacity: grown by the helper, these buffers (one per record, each as large as
+    // the largest fit it held) lay in the helper's own malloc arena, on fresh 4 KB pages, about
+    // 120 page faults on the helper's first Monitor run (docs/performance.md, 26th round).
+    if (std::vector<std::uint32_t>& sides = made_[made]->sides; sides.capacity() < size)
+      sides.reserve(size);
   }
   const auto j = static_cast<std::uint32_t>(plan.jobs.size());
   if (j == plan.capacity) {
