@@ -71,6 +71,7 @@ std::uint32_t PassFits::add(Plan& plan, std::uint32_t p, std::uint32_t size,
     if (free_made_.empty()) {
       made = static_cast<std::uint32_t>(made_.size());
       made_.push_back(std::make_unique<Made>());
+      reserved_.push_back(0);
     } else {
       made = free_made_.back();
       free_made_.pop_back();
@@ -78,9 +79,12 @@ std::uint32_t PassFits::add(Plan& plan, std::uint32_t p, std::uint32_t size,
     // The side lists' storage, sized here on the main thread, so that the helper fills it
     // within its capacity: grown by the helper, these buffers (one per record, each as large as
     // the largest fit it held) lay in the helper's own malloc arena, on fresh 4 KB pages, about
-    // 120 page faults on the helper's first Monitor run (docs/performance.md, 26th round).
-    if (std::vector<std::uint32_t>& sides = made_[made]->sides; sides.capacity() < size)
-      sides.reserve(size);
+    // 120 page faults on the helper's first Monitor run (docs/performance.md, 26th round). The
+    // size reserved is kept here too: the vector itself is on a line the helper writes.
+    if (reserved_[made] < size) {
+      made_[made]->sides.reserve(size);
+      reserved_[made] = size;
+    }
   }
   const auto j = static_cast<std::uint32_t>(plan.jobs.size());
   if (j == plan.capacity) {
@@ -188,8 +192,10 @@ void PassFits::start_pass(ConnectState& st) {
     // Last pass's guess for q, if it was made: its fetch of more neighbours, if it made one for
     // what is needed now, and its fit, if made for this size.
     const std::uint32_t g = last_.of[q];
-    Job* guess = g != kNone && last_.stage[g].load(std::memory_order_relaxed) == kReady &&
-                         !made_[last_.jobs[g].made]->failed
+    // Its record is not read here (a failed fit is caught by claim()): the helper wrote it, so
+    // each read was a transfer from the other core, more than half of this loop's time on fish
+    // (docs/performance.md, 26th round).
+    Job* guess = g != kNone && last_.stage[g].load(std::memory_order_relaxed) == kReady
                      ? &last_.jobs[g]
                      : nullptr;
     const std::size_t need = next ? size_next : size;

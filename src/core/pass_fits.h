@@ -147,6 +147,7 @@ class PassFits {
   Plan now_, next_, last_;
   std::vector<std::unique_ptr<Made>> made_;  // the records (they never move; none until a plan)
   std::vector<std::uint32_t> free_made_;     // records no job holds
+  std::vector<std::uint32_t> reserved_;      // per record: the side lists' capacity reserved
   std::vector<std::uint32_t> order_;  // scratch: U in visit order
   std::uint64_t used_ = 0, carried_ = 0, adopted_ = 0;
   std::size_t largest_ = 0;  // the largest fit size a visit has asked for
