@@ -134,7 +134,7 @@ TEST(ReserveHeap, GrowsTheHeapOnceOnHugePagesAndTheNextAllocationsLieThere) {
 
 // What a run leaves allocated (scratch buffers kept per thread, the caller's results) takes a
 // little of the reserve for good. The next call, before the next run, must still find the heap
-// free enough and grow nothing: growing puts a filler over the free heap, so every run would
+// free enough and grow nothing: growing puts a filler over the free heap, so the next run would
 // start on fresh memory (a 2 MB page to clear, 0.1-3 ms on this kind of machine).
 TEST(ReserveHeap, ARunThatKeepsALittleOfTheReserveDoesNotMakeTheNextCallGrowIt) {
   const auto mode = thp_mode();

@@ -148,8 +148,9 @@ std::size_t reserve_heap(std::size_t points) {
   const std::lock_guard lock(mutex);
   // Enough free heap already (an earlier call): nothing to grow. Three quarters of `want` count
   // as enough: a run leaves a little of the reserve allocated (scratch buffers kept per thread,
-  // the caller's results), and growing again for that would put the next run's memory, past the
-  // filler below, on fresh pages every time (a 2 MB page to clear per call: 0.1-3 ms).
+  // the caller's results), and growing again for that put the next run's memory, past the
+  // filler below, on fresh pages (a 2 MB page to clear, 0.1-3.4 ms measured) and added `want` of
+  // address space, two or three times in 50 runs of a paper file.
   if (mallinfo2().keepcost >= want - want / 4) return 0;
   // Blocks up to 32 MB come from the heap, not from mappings of their own (4 KB pages); freed
   // memory stays in the heap up to the reservation instead of going back to the system.
