@@ -242,7 +242,62 @@ std::vector<fs::path> table1_files(const fs::path& data) {
   return files;
 }
 
+/// A Table 1 file, kept for parting_table().
+struct Row {
+  std::string name;
+  Reference ref;
+  std::vector<Point> pts;
+  Stats stats;
+};
+
+/// Operations after `passes` passes (a run stopped by Options::max_passes).
+std::uint64_t operations_after(const std::vector<Point>& pts, std::uint64_t passes) {
+  Options o;
+  o.max_passes = passes;
+  return reconstruct(pts, o).stats.operations;
+}
+
+/// Where REF's run must already differ from ours: the operations only grow from pass to pass, so
+/// had REF made our visits up to the end of pass P, its total would be at least our count after P
+/// passes. The first P at which that count exceeds the paper's total bounds from above where the
+/// two runs part (the Table 1 counters are the only trace of REF's run we have; issue 3).
+void parting_table(const std::vector<Row>& rows, std::ostream& out) {
+  out << "### Where REF's run must already differ from ours\n\n"
+         "Operations only grow from pass to pass: had REF made our visits up to the end of pass P, "
+         "its total would be at least our count after P passes. So where our count passes the "
+         "paper's total, REF's run had left ours by then (found by stopping ours after P passes, "
+         "Options::max_passes). Files whose counters are the paper's are left out.\n\n"
+      << "| file | paper #iter | paper ops | our passes | our ops | ours after paper #iter passes | "
+         "REF's run differs from ours by pass |\n"
+      << "|---|---|---|---|---|---|---|\n";
+  for (const Row& row : rows) {
+    const auto paper_ops = static_cast<std::uint64_t>(row.ref.paper_ops);
+    if (row.stats.operations == paper_ops &&
+        row.stats.passes == static_cast<std::uint64_t>(row.ref.paper_iter))
+      continue;
+    const std::uint64_t at_iter =
+        operations_after(row.pts, static_cast<std::uint64_t>(std::max(1L, row.ref.paper_iter)));
+    std::string parted = "– (ours stays below)";
+    if (row.stats.operations > paper_ops) {
+      // The smallest P in [1, passes] with operations_after(P) > paper_ops (monotone in P).
+      std::uint64_t lo = 1, hi = row.stats.passes;
+      while (lo < hi) {
+        const std::uint64_t mid = lo + (hi - lo) / 2;
+        if (operations_after(row.pts, mid) > paper_ops) hi = mid;
+        else lo = mid + 1;
+      }
+      parted = std::to_string(lo);
+    }
+    out << "| " << row.name << " | " << row.ref.paper_iter << " | " << row.ref.paper_ops << " | "
+        << row.stats.passes << " | " << row.stats.operations << " | " << at_iter << " | " << parted
+        << " |\n";
+    out.flush();
+  }
+  out << "\n";
+}
+
 void table1(const Args& a, std::ostream& out) {
+  std::vector<Row> parting;
   out << "## Table 1: input, output, passes, operations, seconds\n\n"
       << "Ours: FitConnect with default options (denoise on, all cores), seconds = median of "
       << a.runs << " runs of reconstruct() (Stats::seconds); output = vertices on curves. "
@@ -276,8 +331,10 @@ void table1(const Args& a, std::ostream& out) {
         << " | " << (ref.ref_seconds.empty() ? "–" : ref.ref_seconds) << " | "
         << (ref.paper_seconds.empty() ? "–" : ref.paper_seconds) << " |\n";
     out.flush();
+    if (ref.paper_ops >= 0) parting.push_back({name, ref, pts, r.stats});
   }
   out << "\n";
+  parting_table(parting, out);
 }
 
 void table2(const Args& a, std::ostream& out) {
