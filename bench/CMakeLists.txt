@@ -58,7 +58,15 @@ if(FITCONNECT_BUILD_TESTS)
 endif()
 
 # paper_tables: the paper's Table 1, Table 2 and a Fig. 14/15-style ε sweep on the shared data,
-# REF's figures beside ours, as Markdown (docs/toolkit.md). Run by hand, not by ctest.
+# REF's figures beside ours, as Markdown (docs/toolkit.md). Run by hand; ctest smoke-tests Table 1.
 add_executable(paper_tables paper_tables.cpp)
 target_compile_definitions(paper_tables PRIVATE FITCONNECT_DATA_DIR="${FITCONNECT_DATA_DIR}")
 target_link_libraries(paper_tables PRIVATE fitconnect fitconnect_warnings)
+if(FITCONNECT_BUILD_TESTS)
+  # Smoke test of Table 1 and of where REF's run parts from ours (bot's row has a pass number; the
+  # program checks that the operations grow with the passes there). Skipped without the data.
+  add_test(NAME bench_paper_tables_smoke COMMAND paper_tables --only table1 --runs 1)
+  set_tests_properties(bench_paper_tables_smoke PROPERTIES TIMEOUT 120
+    PASS_REGULAR_EXPRESSION "\\| bot\\.txt \\| 462 \\| 726360 \\| [0-9]+ \\| [0-9]+ \\| [0-9]+ \\| [0-9]+ \\|"
+    SKIP_REGULAR_EXPRESSION "shared data not found")
+endif()

@@ -17,6 +17,7 @@
 #include <map>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -286,6 +287,11 @@ void parting_table(const std::vector<Row>& rows, std::ostream& out) {
         if (operations_after(row.pts, mid) > paper_ops) hi = mid;
         else lo = mid + 1;
       }
+      // The bisection assumes the count only grows with P; check it where it matters.
+      if (operations_after(row.pts, lo) <= paper_ops ||
+          (lo > 1 && operations_after(row.pts, lo - 1) > paper_ops))
+        throw std::runtime_error(row.name + ": operations do not grow with the passes near pass " +
+                                 std::to_string(lo));
       parted = std::to_string(lo);
     }
     out << "| " << row.name << " | " << row.ref.paper_iter << " | " << row.ref.paper_ops << " | "
