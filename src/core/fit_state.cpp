@@ -43,6 +43,19 @@ int PointFit::rank_in(int s, std::uint32_t q) const {
 
 namespace {
 
+/// A key that sorts the fitted points exactly as CircleFit::coordinate() would, without atan2 (the
+/// visit loop's hottest call): on a circle, the "diamond angle" of q around the centre measured
+/// from the ray centre->p, a strictly increasing function of the angle in (-pi, pi] that is
+/// negative exactly where the angle is (the antipode gets +2, as the angle gets +pi).
+double order_key(const CircleFit& c, Point p, Point q) {
+  if (c.is_line) return c.coordinate(p, q);
+  const Point a = p - c.center, b = q - c.center;
+  const double cr = cross(a, b), dt = dot(a, b), d = std::abs(cr) + std::abs(dt);
+  if (d == 0.0) return 0.0;  // q at the centre: no angle (Condition 3 rejects such a fit)
+  const double u = 1.0 - dt / d;
+  return cr >= 0.0 ? u : -u;
+}
+
 using Keyed = std::pair<double, std::uint32_t>;  // (order key, kNN rank)
 
 // The two outward orders (§4.2), ties broken by kNN rank: L1 ascending, L0 descending.
@@ -279,7 +292,7 @@ PointFit make_fit(std::span<const Point> points, std::uint32_t p,
     count1 += 1u - left;
   };
   if (c.is_line) {
-    for (std::size_t j = 0; j < n; ++j) place(j, outward_key(c, gathered[0], gathered[j + 1]));
+    for (std::size_t j = 0; j < n; ++j) place(j, order_key(c, gathered[0], gathered[j + 1]));
   } else {
     // The keys first, in a loop of arithmetic only, which the compiler vectorises (a division
     // per neighbour, 8 at a time with AVX-512); then the placing, which cannot be.
@@ -290,7 +303,7 @@ PointFit make_fit(std::span<const Point> points, std::uint32_t p,
     std::size_t within = 0;
     std::uint64_t nearest_bits = std::bit_cast<std::uint64_t>(nearest_to_centre);
     for (std::size_t j = 0; j < n; ++j) {
-      // outward_key(), written out to share q - c with the centre test.
+      // order_key(), written out to share q - c with the centre test.
       const double bx = gathered[j + 1].x - centre.x, by = gathered[j + 1].y - centre.y;
       const double cr = pc.x * by - pc.y * bx, dt = pc.x * bx + pc.y * by;
       const double d = std::abs(cr) + std::abs(dt);
@@ -300,7 +313,7 @@ PointFit make_fit(std::span<const Point> points, std::uint32_t p,
       nearest_bits = std::min(nearest_bits, std::bit_cast<std::uint64_t>(b2));
       within += static_cast<std::size_t>((b2 > lo) & (b2 < hi));
       // u with the sign of cr (cr < 0: -u), by flipping its sign bit, not by a branch; at d = 0
-      // cr is zero too, so the key is +0 as outward_key() has it.
+      // cr is zero too, so the key is +0 as order_key() has it.
       const double u = d == 0.0 ? 0.0 : 1.0 - dt / d;
       const std::uint64_t flip = static_cast<std::uint64_t>(cr < 0.0) << 63;
       key_of[j] = std::bit_cast<double>(std::bit_cast<std::uint64_t>(u) ^ flip);
@@ -345,12 +358,14 @@ void order_sides(PointFit& fit, std::span<const Point> points, std::uint32_t p) 
     const auto list = fit.side[static_cast<std::size_t>(s)];
     keyed.clear();
     for (std::uint32_t j = 0; j < list.size(); ++j)
-      keyed.emplace_back(outward_key(fit.circle, points[p], points[list[j]]), j);
+      keyed.emplace_back(order_key(fit.circle, points[p], points[list[j]]), j);
     if (s == 0) sort_list(list, keyed, OutwardL0{});
     else sort_list(list, keyed, OutwardL1{});
   }
   fit.ordered = true;
 }
+
+double outward_key(const CircleFit& circle, Point p, Point q) { return order_key(circle, p, q); }
 
 bool is_fit_outlier(const CircleFit& circle, std::span<const Point> points, std::uint32_t p,
                     std::span<const std::uint32_t> neighbours) {

@@ -3,14 +3,12 @@
 #pragma once
 
 #include <array>
-#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <span>
 #include <vector>
 
 #include "core/circle_fit.h"
-#include "core/geometry.h"
 
 namespace fitconnect::detail {
 
@@ -133,19 +131,8 @@ enum class SideOrder { always, if_conforming };
 PointFit make_fit(std::span<const Point> points, std::uint32_t p,
                   std::span<const std::uint32_t> neighbours, SideOrder order = SideOrder::always);
 
-/// The sort key of q on p's fit: increasing with the signed position along the fit (§4.2), and
-/// the order CircleFit::coordinate() gives, without atan2: on a circle the "diamond angle" of q
-/// around the centre measured from the ray centre->p, a strictly increasing function of the angle
-/// in (-pi, pi] that is negative exactly where the angle is (the antipode gets +2, as the angle
-/// gets +pi). Inline: the visit loop calls it per point of a list (side_in(), first_outward()).
-inline double outward_key(const CircleFit& c, Point p, Point q) {
-  if (c.is_line) return c.coordinate(p, q);
-  const Point a = p - c.center, b = q - c.center;
-  const double cr = cross(a, b), dt = dot(a, b), d = std::abs(cr) + std::abs(dt);
-  if (d == 0.0) return 0.0;  // q at the centre: no angle (Condition 3 rejects such a fit)
-  const double u = 1.0 - dt / d;
-  return cr >= 0.0 ? u : -u;
-}
+/// The sort key of q on p's fit: increasing with the signed position along the fit (§4.2).
+double outward_key(const CircleFit& circle, Point p, Point q);
 
 /// \brief The first point of side list s, in outward order, that satisfies `pred`, or -1 (as
 /// std::uint32_t) if none does. O(k) on an unordered fit, without sorting it.
