@@ -368,15 +368,6 @@ int ConnectState::side_in(std::uint32_t owner, std::uint32_t q) const {
   return within == 0 ? -1 : outward_key(f.circle, o, points[q]) < 0.0 ? 0 : 1;
 }
 
-bool ConnectState::in_fit(std::uint32_t owner, std::uint32_t q) const {
-  const PointFit& f = fit[owner];
-  if (f.size() <= 1 || q == owner) return false;
-  const std::uint32_t last = f.last_neighbour;
-  if (q == last) return true;
-  const int within = within_by_distance(points[owner], points[q], points[last]);
-  return within < 0 ? f.side_of(q) >= 0 : within == 1;
-}
-
 bool holds_in_knn(const ConnectState& st, std::uint32_t p, std::uint32_t q) {
   const auto list = st.knn[p].list();
   if (list.empty() || q == p) return false;

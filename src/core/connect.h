@@ -207,9 +207,6 @@ struct ConnectState {
   /// entries of K(owner) (a revert restores an earlier, shorter prefix), so membership is a
   /// distance comparison with the last of them, and the side is the sign make_fit() split by.
   [[nodiscard]] int side_in(std::uint32_t owner, std::uint32_t q) const;
-  /// Whether q is in fit[owner] (side_in() >= 0), by the same distance comparison, without the
-  /// side.
-  [[nodiscard]] bool in_fit(std::uint32_t owner, std::uint32_t q) const;
   /// Sets the state and keeps U in step with it.
   void set_state(std::uint32_t p, State s);
   /// Links p (slot sp) and q (slot sq); both slots must be free.

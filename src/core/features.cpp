@@ -208,29 +208,6 @@ bool segments_intersect(Point a, Point b, Point c, Point d) {
 bool try_sharp_corner(ConnectState& st, std::uint32_t p) {
   const PointFit& f = st.fit[p];
   const auto pts = st.points;
-  // Most non-conforming visits have the curve pass through their neighbourhood: a through-run,
-  // and nothing happens (step 2). So the run of the first CURVE point of D is traced first, with
-  // membership in D by distance (in_fit()), before D is marked and its CURVE points collected.
-  // A non-conforming fit's lists are in kNN order (make_fit), so that point is the nearest.
-  for (std::uint32_t m : f.side.all()) {
-    if (st.state[m] != State::curve) continue;
-    bool exits[2] = {false, false};
-    for (int dir = 0; dir < 2; ++dir) {
-      std::uint32_t prev = m, cur = st.links[m][dir];
-      for (std::size_t guard = 0; guard < f.size(); ++guard) {
-        if (cur == kNone || cur == m || cur == p) break;  // p is not in D: no exit there
-        if (!st.in_fit(p, cur)) {
-          exits[dir] = true;
-          break;
-        }
-        const std::uint32_t next = st.links[cur][0] == prev ? st.links[cur][1] : st.links[cur][0];
-        prev = cur;
-        cur = next;
-      }
-    }
-    if (exits[0] && exits[1]) return false;
-    break;  // otherwise the test proper, below
-  }
   // Membership in D and in the traced runs by marks: O(1) per test (D can be large).
   // D's CURVE points, collected without a branch per point (written always, counted if CURVE).
   thread_local std::vector<std::uint32_t> curve_points;
