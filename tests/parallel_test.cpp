@@ -47,7 +47,6 @@ TEST(UsableCpus, CountsTheAffinityMaskNotTheCpusOnline) {
   EXPECT_GE(usable_cpus(), 1u);
   EXPECT_EQ(resolve_threads(0), usable_cpus());  // nothing changed this process's mask
   EXPECT_EQ(resolve_threads(3), 3u);
-#if defined(__linux__)
   // A thread pinned to one CPU (as `taskset -c N` pins a process) may use that one only.
   unsigned pinned = 0;
   bool set = false;
@@ -60,7 +59,6 @@ TEST(UsableCpus, CountsTheAffinityMaskNotTheCpusOnline) {
   }).join();
   if (!set) GTEST_SKIP() << "sched_setaffinity refused here";
   EXPECT_EQ(pinned, 1u);
-#endif
 }
 
 TEST(LeaveCpu, MovesANewThreadOffTheSpawnersCpuAndRestoresItsCpuSet) {
