@@ -81,9 +81,13 @@ std::uint32_t PassFits::add(Plan& plan, std::uint32_t p, std::uint32_t size,
     // the largest fit it held) lay in the helper's own malloc arena, on fresh 4 KB pages, about
     // 120 page faults on the helper's first Monitor run (docs/performance.md, 26th round). The
     // size reserved is kept here too: the vector itself is on a line the helper writes.
+    // With room to grow: a point's fit grows by one a pass, so a buffer of the exact size is
+    // soon outgrown and made anew (Monitor: 3,800 of a run's 26,000 allocations; 1.02-1.03x on
+    // the large paper files, docs/performance.md, twenty-eighth round).
     if (reserved_[made] < size) {
-      made_[made]->sides.reserve(size);
-      reserved_[made] = size;
+      const std::uint32_t room = size + size / 2 + 16;
+      made_[made]->sides.reserve(room);
+      reserved_[made] = room;
     }
   }
   const auto j = static_cast<std::uint32_t>(plan.jobs.size());
