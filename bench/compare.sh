@@ -17,7 +17,10 @@
 #   bench/compare.sh REV_A REV_B --outputs [--n N] [--threads T]
 # instead runs this checkout's bench/output_hash.cpp, compiled against each revision, on the
 # shared data files and the three cases at N (default 10^5), and prints the lines that differ:
-# exit 0 when every output, per-sample record and loop counter is the same, 1 when not.
+# exit 0 when every output, per-sample record and loop counter is the same, 1 when not; when
+# they differ it also counts the inputs whose decisions (curves, classes, counters: everything
+# but floating-point values and the line test of near-collinear fits) are the same: where only
+# positions, fits and noise moved.
 #   bench/compare.sh REV_A REV_B --files [--rounds N] [--reps R] [--threads T] [--only LIST] [--cold]
 # times the shared data files warm instead (bench/file_times.cpp: best of R runs per file in one
 # process, default 10), N rounds (default 5) with the two builds alternating and their order
@@ -173,6 +176,24 @@ if [[ " $* " == *" --outputs "* ]]; then
   fi
   echo "compare: outputs differ (< $REV_A, > $REV_B):"
   diff <(echo "$OUT_A") <(echo "$OUT_B") || true
+  # Everything before " hash " is the decisions (counts, counters and their hash).
+  python3 - "$REV_A" "$REV_B" <(echo "$OUT_A") <(echo "$OUT_B") <<'PY'
+import sys
+rev_a, rev_b, path_a, path_b = sys.argv[1:]
+def lines(path):
+    return [l.rstrip("\n") for l in open(path) if l.strip() and not l.startswith(("#", "all "))]
+a, b = lines(path_a), lines(path_b)
+if len(a) != len(b) or any(x.split()[0] != y.split()[0] for x, y in zip(a, b)):
+    print("compare: the two runs did not cover the same inputs")
+    sys.exit(0)
+if " decisions " not in a[0] or " decisions " not in b[0]:
+    print("compare: no decisions hash in this output_hash (an older bench/output_hash.cpp)")
+    sys.exit(0)
+same = [x.split(" hash ")[0] == y.split(" hash ")[0] for x, y in zip(a, b)]
+moved = [x.split()[0] for x, y, s in zip(a, b, same) if not s]
+print(f"compare: the same decisions (curves, classes, counters) on {sum(same)} of {len(a)} inputs"
+      + (f"; different on: {', '.join(moved)}" if moved else "; only floating-point values differ"))
+PY
   exit 1
 fi
 state before

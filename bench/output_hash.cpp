@@ -4,10 +4,12 @@
 //
 // Inputs: every .txt file of the shared data's paper/ and synthetic/ folders (paper files read
 // with y flipped, as REF reads them; skipped with a note when the folder is absent), then the
-// three bench cases of bench/scaling at one size. Per input it prints the counts and a 64-bit
-// FNV-1a hash of the curves (closedness, vertex indices, positions), of every sample's record
-// (class, curve, position, fit, normal, noise) and of the loop counters (passes, visits, fits,
-// operations); the last line hashes all of them.
+// three bench cases of bench/scaling at one size. Per input it prints the counts and two 64-bit
+// FNV-1a hashes: `decisions`, of what the loop decided (the curves' closedness and vertex
+// indices, every sample's class, curve and duplicate, the loop counters), and `hash`, of all of
+// it and every floating-point value besides (the curves' positions, every sample's position, fit
+// and whether it is a line, normal and noise). The last line hashes all of the latter. A change that moves the fits by
+// rounding only leaves `decisions` as it was (docs/performance.md, twenty-ninth round).
 //
 // Uses the public API only (fitconnect.h, io.h) so bench/compare.sh can compile this same file
 // against older revisions of the library.
@@ -52,6 +54,30 @@ struct Fnv {
   }
 };
 
+/// The hash of what reconstruct() decided: no floating-point value enters it.
+std::uint64_t decisions(const Result& r) {
+  Fnv f;
+  f.add(r.curves.size());
+  for (const Curve& c : r.curves) {
+    f.add(c.closed);
+    f.add(c.indices.size());
+    for (std::uint32_t i : c.indices) f.add(i);
+  }
+  for (const Sample& s : r.samples) {
+    f.add(static_cast<int>(s.kind));
+    f.add(s.curve);
+    f.add(s.duplicate_of);
+    f.add(s.has_fit);
+    // Not whether the fit is a line: near-collinear fits (18 samples of the 10^5 circle) fall
+    // on either side of the line test by rounding, as their radius does.
+  }
+  f.add(r.stats.passes);
+  f.add(r.stats.visits);
+  f.add(r.stats.fits);
+  f.add(r.stats.operations);
+  return f.h;
+}
+
 std::uint64_t fingerprint(const Result& r) {
   Fnv f;
   f.add(r.curves.size());
@@ -92,13 +118,13 @@ std::uint64_t report(const std::string& name, const std::vector<Point>& points, 
   }
   const std::uint64_t h = fingerprint(r);
   std::printf("%-40s points %8zu curves %4zu (%zu closed) vertices %8zu passes %6llu visits %8llu "
-              "fits %8llu operations %10llu hash %016llx\n",
+              "fits %8llu operations %10llu decisions %016llx hash %016llx\n",
               name.c_str(), points.size(), r.curves.size(), closed, vertices,
               static_cast<unsigned long long>(r.stats.passes),
               static_cast<unsigned long long>(r.stats.visits),
               static_cast<unsigned long long>(r.stats.fits),
               static_cast<unsigned long long>(r.stats.operations),
-              static_cast<unsigned long long>(h));
+              static_cast<unsigned long long>(decisions(r)), static_cast<unsigned long long>(h));
   std::fflush(stdout);
   return h;
 }
