@@ -5,9 +5,17 @@
 
 #include <gtest/gtest.h>
 
+// GCC 12 warns of uninitialised vectors inside Eigen's AVX-512 kernels (the SVD and the
+// eigen-solver of the oracle below) with -march=native: a false positive in the compiler's own
+// headers, silenced as in src/core/circle_fit.cpp.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <Eigen/Dense>
+#pragma GCC diagnostic pop
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <numeric>
@@ -129,6 +137,93 @@ TEST(CircleFit, ExactCirclesAreRecovered) {
         }
   RecordProperty("worst_error_over_conditioning", std::to_string(worst_ratio));
   EXPECT_EQ(cases, 5 * 3 * 8 * 6);
+}
+
+/// Oracle: the Hyper fit by ALGORITHM.md §3.2, the generalised eigenproblem M w = eta N_H w solved
+/// with an SVD and a symmetric eigen-solver, independent of the root finder fit_circle() uses.
+/// Returns false for a line (A = 0, or a radius over 1e7 in normalised units).
+bool hyper_by_eigensolver(const std::vector<Point>& pts, Circle& out) {
+  const std::size_t n = pts.size();
+  Point mean{0, 0};
+  for (const Point& q : pts) mean = mean + q;
+  mean = (1.0 / static_cast<double>(n)) * mean;
+  double s = 0;
+  for (const Point& q : pts) s += squared_distance(q, mean);
+  s = std::sqrt(s / static_cast<double>(n));
+  Eigen::Matrix<double, Eigen::Dynamic, 4> z = Eigen::Matrix<double, Eigen::Dynamic, 4>::Zero(
+      static_cast<Eigen::Index>(std::max<std::size_t>(n, 4)), 4);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Point u = (1.0 / s) * (pts[i] - mean);
+    z.row(static_cast<Eigen::Index>(i)) << u.x * u.x + u.y * u.y, u.x, u.y, 1.0;
+  }
+  const Eigen::JacobiSVD<Eigen::Matrix<double, Eigen::Dynamic, 4>> svd(z, Eigen::ComputeFullV);
+  const Eigen::Vector4d sigma = svd.singularValues();
+  const Eigen::Matrix4d v = svd.matrixV();
+  Eigen::Vector4d w;
+  if (sigma[3] <= 1e-12 * sigma[0]) {
+    w = v.col(3);
+  } else {
+    const Eigen::Matrix4d y = v * sigma.asDiagonal() * v.transpose();
+    Eigen::Matrix4d n_inv;
+    n_inv << 0, 0, 0, 0.5, 0, 1, 0, 0, 0, 0, 1, 0, 0.5, 0, 0, -2.0;  // mean z = 1 here
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eig(y * n_inv * y);
+    int best = -1;
+    for (int i = 0; i < 4; ++i)
+      if (eig.eigenvalues()[i] > 0 && (best < 0 || eig.eigenvalues()[i] < eig.eigenvalues()[best]))
+        best = i;
+    if (best < 0) return false;
+    w = v * sigma.cwiseInverse().asDiagonal() * v.transpose() * eig.eigenvectors().col(best);
+  }
+  const double a = w[0], b = w[1], c = w[2], d = w[3];
+  if (a == 0.0) return false;
+  const double r = std::sqrt(b * b + c * c - 4 * a * d) / (2 * std::abs(a));
+  if (!(r <= 1e7)) return false;
+  out = {{-b / (2 * a) * s + mean.x, -c / (2 * a) * s + mean.y}, r * s};
+  return true;
+}
+
+TEST(CircleFit, MatchesTheGeneralisedEigenproblem) {
+  // The root finder must pick the Hyper root (the smallest positive eigenvalue, §3.1) on every
+  // kind of neighbourhood the visits fit: noisy arcs up to noise of half the radius, and
+  // structureless clusters, where the roots lie closest together. Compared where the circle is
+  // well defined (radius within 100 times the spread of the points), the two agree to rounding
+  // amplified by that conditioning.
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int compared = 0;
+  double worst = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const std::size_t n = 3 + static_cast<std::size_t>(unit(rng) * 120);
+    std::vector<Point> pts;
+    if (trial % 4 == 3) {
+      for (std::size_t i = 0; i < n; ++i) pts.push_back({unit(rng) * 2 - 1, unit(rng) * 2 - 1});
+    } else {
+      const double span = deg(20 + 340 * unit(rng));
+      pts = arc_samples(n, 1.0, span, {3.0, -2.0}, 6.0 * unit(rng));
+      const double noise[] = {0.0, 0.01, 0.1, 0.3, 0.5};
+      test::add_noise(pts, noise[trial % 5], static_cast<std::uint64_t>(trial));
+    }
+    std::shuffle(pts.begin(), pts.end(), rng);
+    const CircleFit fit = fit_circle(pts);
+    Circle oracle;
+    ASSERT_TRUE(fit.valid);
+    if (!hyper_by_eigensolver(pts, oracle) || fit.is_line) continue;
+    Point mean{0, 0};
+    for (const Point& q : pts) mean = mean + q;
+    mean = (1.0 / static_cast<double>(n)) * mean;
+    double spread = 0;
+    for (const Point& q : pts) spread = std::max(spread, distance(q, mean));
+    if (oracle.radius > 100 * spread) continue;
+    const double err = std::max(distance(fit.center, oracle.center), std::abs(fit.radius - oracle.radius));
+    worst = std::max(worst, err / oracle.radius);
+    EXPECT_LE(err, 1e-9 * oracle.radius) << "trial " << trial << " n=" << n;
+    ++compared;
+  }
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", worst);
+  RecordProperty("worst_relative_difference", text);
+  RecordProperty("compared", std::to_string(compared));
+  EXPECT_GT(compared, 3000) << compared;
 }
 
 TEST(CircleFit, GatherFormEqualsCopyForm) {

@@ -101,20 +101,42 @@ CircleFit fit_impl(std::size_t n, Get get) {
   if (cov_xy <= 1e-24) return make_line();
 
   // Chernov's polynomial P(eta) = 4 eta^4 + A2 eta^2 + A1 eta + A0 (ALGORITHM.md §3.3); its
-  // smallest non-negative root is the Hyper eigenvalue. Newton from 0 reaches it monotonically.
+  // smallest non-negative root is the Hyper eigenvalue. REF runs Newton from 0, which reaches it
+  // monotonically in about seven steps; each is a division and the polynomial after it, so on
+  // small fits the root finding was the fit's longest chain. Here it starts where the quadratic
+  // part A0 + A1 eta + A2 eta^2 vanishes (the quartic term is of fourth order in the small root),
+  // and takes Halley's steps (third order, one division each). The start is taken only where P
+  // is increasing from 0 to it (then the root below it is the smallest); otherwise it is 0. The
+  // root is the same up to rounding, which changes no decision on any shared file or bench case
+  // (`bench/compare.sh A B --outputs`, docs/performance.md, twenty-ninth round), and
+  // CircleFit.MatchesTheGeneralisedEigenproblem checks it against the eigen-solver.
   const double var_z = m.mzz - mz * mz;
   const double a2 = 4.0 * cov_xy - 3.0 * mz * mz - m.mzz;
   const double a1 = var_z * mz + 4.0 * cov_xy * mz - m.mxz * m.mxz - m.myz * m.myz;
   const double a0 = m.mxz * (m.mxz * m.myy - m.myz * m.mxy) +
                     m.myz * (m.myz * m.mxx - m.mxz * m.mxy) - var_z * cov_xy;
   auto poly = [&](double e) { return a0 + e * (a1 + e * (a2 + 4.0 * e * e)); };
+  auto slope = [&](double e) { return a1 + e * (2.0 * a2 + 16.0 * e * e); };
   double eta = 0.0;
+  if (a0 <= 0.0 && a1 > 0.0) {
+    // The root of the quadratic nearer 0, in the form that does not cancel.
+    const double disc = a1 * a1 - 4.0 * a2 * a0;
+    const double start = disc >= 0.0 ? -2.0 * a0 / (a1 + std::sqrt(disc)) : -a0 / a1;
+    // P' = a1 + 2 a2 e + 16 e^3 is positive on [0, start] if it is at start and P'' does not
+    // turn positive before it (a2 >= 0: P' only grows; else P' falls until 24 e^2 = -a2).
+    if (start > 0.0 && std::isfinite(start) && slope(start) > 0.0 &&
+        (a2 >= 0.0 || 24.0 * start * start <= -a2))
+      eta = start;
+  }
   double value = poly(eta);
   bool ok = true;
   for (int iter = 0; iter < 99; ++iter) {
-    const double deriv = a1 + eta * (2.0 * a2 + 16.0 * eta * eta);
+    const double deriv = slope(eta);
     if (deriv == 0.0) break;
-    const double next = eta - value / deriv;
+    // Halley's step; Newton's where its denominator vanishes.
+    const double curvature = 2.0 * a2 + 48.0 * eta * eta;
+    const double denom = 2.0 * deriv * deriv - value * curvature;
+    const double next = denom != 0.0 ? eta - 2.0 * value * deriv / denom : eta - value / deriv;
     if (!std::isfinite(next)) { ok = false; break; }
     const double next_value = poly(next);
     if (std::abs(next_value) >= std::abs(value) || next == eta) break;
