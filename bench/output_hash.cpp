@@ -7,9 +7,10 @@
 // three bench cases of bench/scaling at one size. Per input it prints the counts and two 64-bit
 // FNV-1a hashes: `decisions`, of what the loop decided (the curves' closedness and vertex
 // indices, every sample's class, curve and duplicate, the loop counters), and `hash`, of all of
-// it and every floating-point value besides (the curves' positions, every sample's position, fit
-// and whether it is a line, normal and noise). The last line hashes all of the latter. A change that moves the fits by
-// rounding only leaves `decisions` as it was (docs/performance.md, twenty-ninth round).
+// it and every floating-point value besides (the curves' positions, every sample's position,
+// fit and whether it is a line, normal and noise). The last line hashes all of the latter. A
+// change that moves the fits by rounding only leaves `decisions` as it was (docs/performance.md,
+// twenty-ninth round).
 //
 // Uses the public API only (fitconnect.h, io.h) so bench/compare.sh can compile this same file
 // against older revisions of the library.

@@ -214,7 +214,8 @@ TEST(CircleFit, MatchesTheGeneralisedEigenproblem) {
     double spread = 0;
     for (const Point& q : pts) spread = std::max(spread, distance(q, mean));
     if (oracle.radius > 100 * spread) continue;
-    const double err = std::max(distance(fit.center, oracle.center), std::abs(fit.radius - oracle.radius));
+    const double err =
+        std::max(distance(fit.center, oracle.center), std::abs(fit.radius - oracle.radius));
     worst = std::max(worst, err / oracle.radius);
     EXPECT_LE(err, 1e-9 * oracle.radius) << "trial " << trial << " n=" << n;
     ++compared;
