@@ -55,46 +55,28 @@ struct Fnv {
   }
 };
 
-/// The hash of what reconstruct() decided: no floating-point value enters it.
-std::uint64_t decisions(const Result& r) {
+/// The hash of what reconstruct() decided (`floats` false: no floating-point value enters it), or
+/// of all it returns (true).
+std::uint64_t fingerprint(const Result& r, bool floats) {
   Fnv f;
   f.add(r.curves.size());
   for (const Curve& c : r.curves) {
     f.add(c.closed);
     f.add(c.indices.size());
     for (std::uint32_t i : c.indices) f.add(i);
+    if (floats)
+      for (Point p : c.points) f.add(p);
   }
   for (const Sample& s : r.samples) {
     f.add(static_cast<int>(s.kind));
     f.add(s.curve);
     f.add(s.duplicate_of);
     f.add(s.has_fit);
-    // Not whether the fit is a line: near-collinear fits (18 samples of the 10^5 circle) fall
-    // on either side of the line test by rounding, as their radius does.
-  }
-  f.add(r.stats.passes);
-  f.add(r.stats.visits);
-  f.add(r.stats.fits);
-  f.add(r.stats.operations);
-  return f.h;
-}
-
-std::uint64_t fingerprint(const Result& r) {
-  Fnv f;
-  f.add(r.curves.size());
-  for (const Curve& c : r.curves) {
-    f.add(c.closed);
-    f.add(c.indices.size());
-    for (std::uint32_t i : c.indices) f.add(i);
-    for (Point p : c.points) f.add(p);
-  }
-  for (const Sample& s : r.samples) {
-    f.add(static_cast<int>(s.kind));
-    f.add(s.curve);
-    f.add(s.duplicate_of);
-    f.add(s.position);
-    f.add(s.has_fit);
+    // Whether the fit is a line counts with the floats: near-collinear fits (18 samples of the
+    // 10^5 circle) fall on either side of the line test by rounding, as their radius does.
+    if (!floats) continue;
     f.add(s.fit_is_line);
+    f.add(s.position);
     f.add(s.fit_center);
     f.add(s.fit_radius);
     f.add(s.normal);
@@ -117,7 +99,7 @@ std::uint64_t report(const std::string& name, const std::vector<Point>& points, 
     vertices += c.indices.size();
     closed += c.closed ? 1 : 0;
   }
-  const std::uint64_t h = fingerprint(r);
+  const std::uint64_t h = fingerprint(r, true);
   std::printf("%-40s points %8zu curves %4zu (%zu closed) vertices %8zu passes %6llu visits %8llu "
               "fits %8llu operations %10llu decisions %016llx hash %016llx\n",
               name.c_str(), points.size(), r.curves.size(), closed, vertices,
@@ -125,7 +107,8 @@ std::uint64_t report(const std::string& name, const std::vector<Point>& points, 
               static_cast<unsigned long long>(r.stats.visits),
               static_cast<unsigned long long>(r.stats.fits),
               static_cast<unsigned long long>(r.stats.operations),
-              static_cast<unsigned long long>(decisions(r)), static_cast<unsigned long long>(h));
+              static_cast<unsigned long long>(fingerprint(r, false)),
+              static_cast<unsigned long long>(h));
   std::fflush(stdout);
   return h;
 }
