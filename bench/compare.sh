@@ -177,9 +177,9 @@ if [[ " $* " == *" --outputs "* ]]; then
   echo "compare: outputs differ (< $REV_A, > $REV_B):"
   diff <(echo "$OUT_A") <(echo "$OUT_B") || true
   # Everything before " hash " is the decisions (counts, counters and their hash).
-  python3 - "$REV_A" "$REV_B" <(echo "$OUT_A") <(echo "$OUT_B") <<'PY'
+  python3 - <(echo "$OUT_A") <(echo "$OUT_B") <<'PY'
 import sys
-rev_a, rev_b, path_a, path_b = sys.argv[1:]
+path_a, path_b = sys.argv[1:]
 def lines(path):
     return [l.rstrip("\n") for l in open(path) if l.strip() and not l.startswith(("#", "all "))]
 a, b = lines(path_a), lines(path_b)

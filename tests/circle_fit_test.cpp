@@ -46,12 +46,16 @@ struct Circle {
   double radius = 0;
 };
 
+Point centroid(const std::vector<Point>& pts) {
+  Point mean{0, 0};
+  for (const Point& q : pts) mean = mean + q;
+  return (1.0 / static_cast<double>(pts.size())) * mean;
+}
+
 /// Oracle: the geometric least-squares circle (minimises sum (|q - c| - r)^2) by Levenberg-
 /// Marquardt from `start`, on centred, normalised coordinates.
 Circle geometric_fit(const std::vector<Point>& pts, Circle start) {
-  Point mean{0, 0};
-  for (const Point& q : pts) mean = mean + q;
-  mean = (1.0 / static_cast<double>(pts.size())) * mean;
+  const Point mean = centroid(pts);
   double s = 0;
   for (const Point& q : pts) s += squared_distance(q, mean);
   s = std::sqrt(s / static_cast<double>(pts.size()));
@@ -144,9 +148,7 @@ TEST(CircleFit, ExactCirclesAreRecovered) {
 /// Returns false for a line (A = 0, or a radius over 1e7 in normalised units).
 bool hyper_by_eigensolver(const std::vector<Point>& pts, Circle& out) {
   const std::size_t n = pts.size();
-  Point mean{0, 0};
-  for (const Point& q : pts) mean = mean + q;
-  mean = (1.0 / static_cast<double>(n)) * mean;
+  const Point mean = centroid(pts);
   double s = 0;
   for (const Point& q : pts) s += squared_distance(q, mean);
   s = std::sqrt(s / static_cast<double>(n));
@@ -208,9 +210,7 @@ TEST(CircleFit, MatchesTheGeneralisedEigenproblem) {
     Circle oracle;
     ASSERT_TRUE(fit.valid);
     if (!hyper_by_eigensolver(pts, oracle) || fit.is_line) continue;
-    Point mean{0, 0};
-    for (const Point& q : pts) mean = mean + q;
-    mean = (1.0 / static_cast<double>(n)) * mean;
+    const Point mean = centroid(pts);
     double spread = 0;
     for (const Point& q : pts) spread = std::max(spread, distance(q, mean));
     if (oracle.radius > 100 * spread) continue;
