@@ -385,3 +385,12 @@ if(TARGET fitconnect_cli AND COMMAND fitconnect_cli_test)
     CODE 2 STDERR "--tolerance" REQUIRES cli_pipeline_result)
 endif()
 fitconnect_add_test(hostile_test hostile_test.cpp)
+
+# The shape campaign (tests/campaign/shape_campaign.cpp, docs/robustness.md): seeded curve-like
+# inputs, the guarantees and 1-vs-2-thread identity checked on each. ctest runs a short range; a
+# long one is run by hand (`build/tests/shape_campaign --from 1 --to 20000`, `--large`).
+add_executable(shape_campaign campaign/shape_campaign.cpp)
+target_link_libraries(shape_campaign PRIVATE fitconnect fitconnect_warnings)
+target_include_directories(shape_campaign PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_test(NAME ShapeCampaign.Seeds1To80 COMMAND shape_campaign --from 1 --to 81 --quiet)
+set_tests_properties(ShapeCampaign.Seeds1To80 PROPERTIES PASS_REGULAR_EXPRESSION "^80 passed, 0 failed\n$")
