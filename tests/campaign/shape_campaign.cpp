@@ -9,7 +9,8 @@
 //   shape_campaign [--from A] [--to B] [--large] [--quiet]
 //
 // Seeds A..B-1 (default 1..200). --large: 9,000 to 39,000 points each (the tile phase, several
-// tiles, on both thread counts). Prints every failure with its seed and a last line
+// tiles, on both thread counts). Each input also goes through --method hnn-crust, whose result
+// must keep the guarantees too. Prints every failure with its seed and a last line
 // "N passed, M failed"; exits 1 if any failed, 2 on bad usage.
 #include <cmath>
 #include <cstdint>
@@ -123,6 +124,16 @@ std::string run_seed(std::uint64_t seed, bool large, std::size_t& size, int& kin
   if (std::string why = fitconnect::test::check_manifold(r1, size); !why.empty()) return why;
   if (r1.stats.pass_cap_hit) return "hit the pass cap";
   if (std::string why = compare_results(r1, r2); !why.empty()) return "1 and 2 threads differ in " + why;
+  // HNN-Crust, the noise-free base case, keeps the same guarantees on the same inputs.
+  fitconnect::Options hnn;
+  hnn.method = fitconnect::Method::hnn_crust;
+  try {
+    const fitconnect::Result r = fitconnect::reconstruct(in.points, hnn);
+    if (std::string why = fitconnect::test::check_manifold(r, size); !why.empty())
+      return "hnn-crust: " + why;
+  } catch (const std::exception& e) {
+    return std::string("hnn-crust threw: ") + e.what();
+  }
   return "";
 }
 
