@@ -54,8 +54,16 @@ Input make_input(std::uint64_t seed, bool large) {
   std::mt19937_64 rng(seed * 0x9E3779B97F4A7C15ull + 7);
   Input in;
   in.kind = static_cast<int>(rng() % kKinds);
-  const std::size_t n = large ? 9000 + rng() % 30000 : 3 + rng() % (rng() % 4 == 0 ? 3000 : 400);
-  const double noise = static_cast<double>(rng() % 3) * 0.02 * uniform01(rng);
+  // One draw per statement: the order of two calls within an expression is unspecified.
+  std::size_t n = 0;
+  if (large) {
+    n = 9000 + rng() % 30000;
+  } else {
+    const std::uint64_t size_draw = rng();
+    n = 3 + size_draw % (rng() % 4 == 0 ? 3000 : 400);
+  }
+  const std::uint64_t noise_draw = rng();
+  const double noise = static_cast<double>(noise_draw % 3) * 0.02 * uniform01(rng);
   const double outliers = rng() % 3 == 0 ? 0.05 * uniform01(rng) : 0.0;
   const double tau = 2 * std::numbers::pi;
   auto& p = in.points;
