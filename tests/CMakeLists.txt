@@ -346,13 +346,14 @@ if(TARGET fitconnect_cli AND COMMAND fitconnect_cli_test)
     STDOUT "^-1 -0\\.5\n[-0-9.e]+ [-0-9.e]+\n[-0-9.e]+ [-0-9.e]+\n[-0-9.e]+ [-0-9.e]+\n$" QUIET)
 
   # Outliers of their own fit: a spiral with 1 % outliers (seed 4), where REF's rules
-  # (--ref-outliers) let outliers link and pull the curve out to them (precision 0.87,
-  # Hausdorff 0.24 against the truth); removed, the curve stays on the spiral.
+  # (--ref-outliers, with --ref-end-fits: REF's rules for both) let outliers link and pull the
+  # curve out to them (precision 0.87, Hausdorff 0.24 against the truth); removed, the curve stays
+  # on the spiral.
   fitconnect_cli_test(cli_outliers_sample ARGS sample|spiral|--count|5000|--outliers|0.01|--seed|4|-o|${S}/outl.xy|--truth|${S}/outl_truth.json
     STDERR "sampled 5050 points \\(50 outliers\\) from spiral" SETUP cli_outliers_sample)
   fitconnect_cli_test(cli_outliers_default ARGS reconstruct|${S}/outl.xy|-o|${S}/outl_default.json
     STDOUT "5050 points -> 1 curve" REQUIRES cli_outliers_sample SETUP cli_outliers_default)
-  fitconnect_cli_test(cli_outliers_ref ARGS reconstruct|${S}/outl.xy|--ref-outliers|-o|${S}/outl_ref.json
+  fitconnect_cli_test(cli_outliers_ref ARGS reconstruct|${S}/outl.xy|--ref-outliers|--ref-end-fits|-o|${S}/outl_ref.json
     STDOUT "5050 points -> 1 curve" DIFFERENT "${S}/outl_default.json|${S}/outl_ref.json"
     REQUIRES cli_outliers_default)
   fitconnect_cli_test(cli_outliers_eval ARGS eval|${S}/outl_default.json|--truth|${S}/outl_truth.json|--json

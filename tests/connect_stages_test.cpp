@@ -317,6 +317,61 @@ TEST(FitState, OneSidedAndCollinearNeighbourhoods) {
   EXPECT_FALSE(make_fit(line, 2, std::vector<std::uint32_t>{1, 0}).conforming);
 }
 
+/// The fit of points[p] and its nearest `k` among `candidates` (sorted by distance, as K(p) is).
+PointFit fit_of_nearest(const std::vector<Point>& points, std::uint32_t p,
+                        std::vector<std::uint32_t> candidates, std::size_t k) {
+  std::stable_sort(candidates.begin(), candidates.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return norm(points[a] - points[p]) < norm(points[b] - points[p]);
+  });
+  candidates.resize(k);
+  return make_fit(points, p, candidates);
+}
+
+TEST(NoisierEndFit, AFitReachingOverAnotherCurveIsMuchNoisierTheSameCurveIsNot) {
+  // p at the origin on a noisy line y = 0 (noise up to 0.01), a second line at y = 0.3.
+  std::vector<Point> pts = {{0, 0}};
+  std::mt19937_64 rng(7);
+  std::vector<std::uint32_t> first, second;
+  for (int i = -60; i <= 60; ++i) {
+    if (i == 0) continue;
+    first.push_back(static_cast<std::uint32_t>(pts.size()));
+    pts.push_back({0.02 * i, 0.02 * (test::uniform01(rng) - 0.5)});
+  }
+  for (int i = -30; i <= 30; ++i) {
+    second.push_back(static_cast<std::uint32_t>(pts.size()));
+    pts.push_back({0.02 * i, 0.3 + 0.02 * (test::uniform01(rng) - 0.5)});
+  }
+  std::vector<std::uint32_t> both = first;
+  both.insert(both.end(), second.begin(), second.end());
+  const PointFit before = fit_of_nearest(pts, 0, first, 20);
+  EXPECT_FALSE(much_noisier_fit(pts, 0, before, fit_of_nearest(pts, 0, first, 60)));
+  EXPECT_FALSE(much_noisier_fit(pts, 0, before, fit_of_nearest(pts, 0, first, 119)));
+  // 60 of both lines: 20 or more of the second line's points, 0.3 away.
+  EXPECT_TRUE(much_noisier_fit(pts, 0, before, fit_of_nearest(pts, 0, both, 60)));
+  // Too small to judge: a fit under kNoisierEndFitMinSize points, or a last fit under
+  // kNoisierEndFitMinBefore (whose noise says little).
+  std::vector<std::uint32_t> mixed(first.begin(), first.begin() + 10);
+  mixed.insert(mixed.end(), second.begin(), second.begin() + 40);
+  const PointFit noisy = fit_of_nearest(pts, 0, mixed, 50);
+  EXPECT_TRUE(much_noisier_fit(pts, 0, before, noisy));
+  EXPECT_FALSE(much_noisier_fit(pts, 0, before, fit_of_nearest(pts, 0, mixed, kNoisierEndFitMinSize - 2)));
+  EXPECT_FALSE(much_noisier_fit(pts, 0, fit_of_nearest(pts, 0, first, kNoisierEndFitMinBefore - 2), noisy));
+}
+
+TEST(NoisierEndFit, OnNoiseFreeSamplesTheLastFitsReachIsTheScale) {
+  // Exact samples of the unit circle: every fit's noise is a rounding error, so only the floor
+  // (kNoisierEndFitFloor of the last fit's reach) keeps growth along the circle from counting.
+  std::vector<Point> pts = test::circle(200);
+  const std::vector<std::uint32_t> others = all_but(0, pts.size());
+  const PointFit before = fit_of_nearest(pts, 0, others, 20);
+  EXPECT_FALSE(much_noisier_fit(pts, 0, before, fit_of_nearest(pts, 0, others, 100)));
+  // A bump of 0.2 (the last fit reaches about 0.31: a floor of 0.016) is far above it.
+  std::vector<Point> bumped = pts;
+  for (std::size_t i = 20; i < 40; ++i) bumped[i] = 1.2 * bumped[i];
+  EXPECT_TRUE(much_noisier_fit(bumped, 0, fit_of_nearest(bumped, 0, others, 20),
+                               fit_of_nearest(bumped, 0, others, 100)));
+}
+
 TEST(IndexSet, LowerBoundAgreesWithStdSet) {
   std::mt19937_64 rng(3);
   for (std::size_t n : {1u, 63u, 64u, 65u, 4095u, 4097u, 20000u}) {

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
+#include <set>
 #include <string>
 
 #include "fitconnect/fitconnect.h"
@@ -69,10 +71,12 @@ TEST_P(OneClosedCurve, CountWithinToleranceOfRef) {
       << c.file << ": " << out << " output vertices, REF " << c.ref_out;
 }
 
-// Known divergences (issue 3, docs/algorithm.md "Parity with REF"): on bot.txt and the two
-// noisiest circles our counts differ from REF by more than 10%. They keep the topology. Rounding
-// the input to float (as REF stores it) changes nothing, and these files have no kNN ties; every
-// file whose operation count differs from the paper's has a sharp corner that is later dissolved.
+// Known divergences (issue 3, docs/algorithm.md "Parity with REF"): on the two noisiest circles
+// our counts differ from REF by more than 10%; bot.txt did too (43 against 62) with REF's rule for
+// noisier fits of open ends (Options::reject_noisier_end_fits = false). They keep the topology.
+// Rounding the input to float (as REF stores it) changes nothing, and these files have no kNN
+// ties; every file whose operation count differs from the paper's has a sharp corner that is
+// later dissolved.
 INSTANTIATE_TEST_SUITE_P(
     Paper, OneClosedCurve,
     testing::Values(RefCase{"paper/Keyboard0.txt", true, 448, 0.10},
@@ -84,7 +88,7 @@ INSTANTIATE_TEST_SUITE_P(
                     RefCase{"paper/crab_2percent_noise.txt", true, 222, 0.10},
                     RefCase{"paper/dolphin_2percent_noise.txt", true, 146, 0.10},
                     RefCase{"paper/fish.txt", true, 46, 0.10},
-                    RefCase{"paper/bot.txt", true, 62, 0.35}));
+                    RefCase{"paper/bot.txt", true, 62, 0.10}));
 
 INSTANTIATE_TEST_SUITE_P(
     Synthetic, OneClosedCurve,
@@ -289,6 +293,52 @@ TEST(SharedData, TwoThreadsGiveExactlyTheResultOfOne) {
       },
       two);
   EXPECT_GE(files, 25u);
+}
+
+// Not taking a linked open end's much noisier fit (Options::reject_noisier_end_fits) is for
+// open curves beside other curves; among the shared files it changes the output of bot.txt,
+// whose neck side is no longer cut (docs/algorithm.md "Noisier fits of open ends"), and of
+// fish.txt, both towards REF's output count. Every other file keeps its curves' vertices, and all
+// but Monitor0 their positions too: its run differs by a few visits, so a few fits differ, and 25
+// of its 454 blended positions move (by up to 0.9 % of its diagonal).
+TEST(SharedData, NoisierEndFitsChangeOnlyBotAndFishBothTowardsREFsCount) {
+  if (!fs::exists(kData / "paper")) GTEST_SKIP() << "shared data not found at " << kData.string();
+  const std::map<std::string, std::size_t> moved = {{"bot.txt", 62}, {"fish.txt", 46}};
+  Options ref;
+  ref.reject_noisier_end_fits = false;
+  std::size_t files = 0;
+  std::set<std::string> changed, moved_positions;
+  for (const char* dir : {"paper", "synthetic"}) {
+    for (const auto& entry : fs::directory_iterator(kData / dir)) {
+      if (entry.path().extension() != ".txt") continue;
+      ++files;
+      const auto pts = load(entry.path(), std::string(dir) == "paper");
+      const Result r = reconstruct(pts), r_ref = reconstruct(pts, ref);
+      const std::string name = entry.path().filename().string();
+      bool same = r.curves.size() == r_ref.curves.size(), same_positions = same;
+      for (std::size_t c = 0; same && c < r.curves.size(); ++c) {
+        same = r.curves[c].indices == r_ref.curves[c].indices;
+        same_positions = same_positions && r.curves[c].points == r_ref.curves[c].points;
+      }
+      if (same && !same_positions) moved_positions.insert(name);
+      if (same) continue;
+      changed.insert(name);
+      const auto it = moved.find(name);
+      if (it == moved.end()) continue;
+      EXPECT_EQ(check_manifold(r, pts.size()), "") << name;
+      ASSERT_EQ(r.curves.size(), 1u) << name;
+      EXPECT_TRUE(r.curves[0].closed) << name;
+      const auto off = [&](const Result& x) {
+        return std::abs(static_cast<double>(output_count(x)) - static_cast<double>(it->second));
+      };
+      EXPECT_LT(off(r), off(r_ref)) << name << ": " << output_count(r) << " output vertices, "
+                                    << output_count(r_ref) << " with REF's rule, REF "
+                                    << it->second;
+    }
+  }
+  EXPECT_GE(files, 25u);
+  EXPECT_EQ(changed, (std::set<std::string>{"bot.txt", "fish.txt"}));
+  EXPECT_EQ(moved_positions, (std::set<std::string>{"Monitor0.txt"}));
 }
 
 }  // namespace

@@ -219,7 +219,8 @@ TEST(FitConnect, TiledScheduleIsREFsOnOneTileAndAsCloseToTheTruthOnMany) {
 // fits keep cutting the circle's links (2,320 of its 3,000 samples end on it). A point at its
 // growth bound that waits only for such neighbours no longer holds them up. (The growth rule in
 // isolation: removing outliers of their own fit, Options::remove_fit_outliers, also shortens
-// REF's run here, to 465 passes, so it is off in both.)
+// REF's run here, to 465 passes, and so does not taking much noisier fits of open ends,
+// Options::reject_noisier_end_fits, to 466: both are off in both runs.)
 TEST(FitConnect, OutlierGroupsDoNotHoldEachOtherUp) {
   const std::size_t n = 3000;
   std::vector<Point> pts = circle(n, 1.0);
@@ -230,6 +231,7 @@ TEST(FitConnect, OutlierGroupsDoNotHoldEachOtherUp) {
   for (int j = 0; j < 6; ++j) pts.push_back({-0.4 + 0.003 * j, -0.1 + 0.002 * j * j});
   Options bounded, ref;
   bounded.remove_fit_outliers = ref.remove_fit_outliers = false;
+  bounded.reject_noisier_end_fits = ref.reject_noisier_end_fits = false;
   ref.bound_open_ends = false;
   const Result r = reconstruct(pts, bounded), r_ref = reconstruct(pts, ref);
   ASSERT_EQ(check_manifold(r, pts.size()), "");
@@ -292,6 +294,71 @@ TEST(FitConnect, OutliersBesideACurveAreRemovedInsteadOfCuttingIt) {
   EXPECT_GE(kept_total, 4 * n * 95 / 100);
   EXPECT_GE(kept_total, kept_ref_total + 4 * n / 10);  // a tenth of the spiral more, at least
   EXPECT_LE(outliers_on_curves, 4 * outliers / 10);
+}
+
+/// A noisy five-petal flower (r = 1 + 0.25 cos 5t; 400 samples at random angles, as in the Python
+/// example) and a noisy open arc of radius `arc_radius` around (0, -0.4) over its top (120
+/// samples from 36 to 144 degrees), each sample moved by up to 0.05 (1 % of the size); flower
+/// first, then the arc (shuffle them to use them).
+std::vector<Point> flower_and_arc(double arc_radius, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<Point> pts;
+  for (int i = 0; i < 400; ++i) {
+    const double t = 2 * std::numbers::pi * uniform01(rng), r = 1 + 0.25 * std::cos(5 * t);
+    pts.push_back({r * std::cos(t), r * std::sin(t)});
+  }
+  for (int i = 0; i < 120; ++i) {
+    const double t = std::numbers::pi * (0.2 + 0.6 * uniform01(rng));
+    pts.push_back({arc_radius * std::cos(t), arc_radius * std::sin(t) - 0.4});
+  }
+  add_noise(pts, 0.05, seed + 1);
+  return pts;
+}
+
+/// The flower is one closed curve of flower samples only (200 or more of its 400) and the arc
+/// one open curve of arc samples only (50 or more of its 120); no other curve has 20 samples.
+/// `order[i]` is the sample input index i came from (flower: below 400).
+bool flower_and_arc_apart(const Result& r, const std::vector<std::size_t>& order) {
+  int flowers = 0, arcs = 0;
+  for (const Curve& c : r.curves) {
+    std::size_t on_flower = 0;
+    for (std::uint32_t i : c.indices) on_flower += order[i] < 400;
+    const std::size_t m = c.indices.size();
+    if (m < 20) continue;
+    if (on_flower == m && c.closed && m >= 200) ++flowers;
+    else if (on_flower == 0 && !c.closed && m >= 50) ++arcs;
+    else return false;
+  }
+  return flowers == 1 && arcs == 1;
+}
+
+// An open arc's end grows until its fit conforms across a noisy closed curve nearby, and REF's
+// rule F6 then cuts that curve (docs/algorithm.md "Noisier fits of open ends"). With the arc of
+// radius 2.1, about 0.5 from the petals' tips, REF's rule (Options::reject_noisier_end_fits =
+// false) keeps the two apart on 1 of these 20 seeds; not taking a fit three times noisier than
+// the end's last conforming one, on 17. At radius 2.6, where no end reaches across, both rules
+// give the same curves.
+TEST(FitConnect, AnOpenArcBesideANoisyClosedCurveIsNotJoinedIntoIt) {
+  Options ref;
+  ref.reject_noisier_end_fits = false;
+  int apart = 0, apart_ref = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const auto pts = flower_and_arc(2.1, seed);
+    const auto order = shuffle_order(pts.size(), seed);
+    const auto input = shuffled(pts, seed);
+    const Result r = reconstruct(input, Options{}), r_ref = reconstruct(input, ref);
+    ASSERT_EQ(check_manifold(r, input.size()), "") << "seed " << seed;
+    apart += flower_and_arc_apart(r, order);
+    apart_ref += flower_and_arc_apart(r_ref, order);
+  }
+  EXPECT_GE(apart, 15) << apart << " of 20 apart, " << apart_ref << " with REF's rule";
+  EXPECT_LE(apart_ref, 4) << apart << " of 20 apart, " << apart_ref << " with REF's rule";
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const auto input = shuffled(flower_and_arc(2.6, seed), seed);
+    const Result r = reconstruct(input, Options{}), r_ref = reconstruct(input, ref);
+    EXPECT_TRUE(flower_and_arc_apart(r, shuffle_order(input.size(), seed))) << "seed " << seed;
+    EXPECT_EQ(edges(r), edges(r_ref)) << "seed " << seed;
+  }
 }
 
 TEST(FitConnect, OpenQuarterArcStaysOpenWithBothEndsFound) {

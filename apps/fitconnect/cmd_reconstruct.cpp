@@ -30,6 +30,7 @@ struct ReconstructArgs {
   bool progress = false;
   bool ref_open_ends = false;
   bool ref_outliers = false;
+  bool ref_end_fits = false;
   std::uint64_t max_points = Options{}.max_points;
   std::uint64_t max_work = 0;
   std::uint64_t max_passes = Options{}.max_passes;
@@ -81,6 +82,7 @@ int run(const ReconstructArgs& a) {
   options.threads = a.threads;
   options.bound_open_ends = !a.ref_open_ends;
   options.remove_fit_outliers = !a.ref_outliers;
+  options.reject_noisier_end_fits = !a.ref_end_fits;
   options.schedule = parse_schedule(a.schedule);
   // Progress on standard error (share of samples settled), for long runs: when stderr is a
   // terminal, or forced with --progress. The line is cleared when the run ends.
@@ -210,6 +212,13 @@ Action add_reconstruct_command(CLI::App& app) {
                "the curve beside it, or grow into a curve of outliers. For comparisons with REF; "
                "the same result on the paper's data, a quarter of a dense curve lost beside 1 % "
                "outliers.");
+  sub->add_flag("--ref-end-fits", args->ref_end_fits,
+               "Let a linked open curve end take a larger fit that conforms only by reaching over "
+               "another stretch of curve (of 32 points or more, over 3 times as noisy as its last "
+               "conforming fit), as the authors' program does: the end then links into that curve "
+               "and cuts it (an open arc beside a closed curve is joined into it). For comparisons "
+               "with REF; without it 2 of the paper's 29 files change, both towards REF's output "
+               "count.");
   sub->add_option("--schedule", args->schedule,
                   "Visit order of the FitConnect loop: tiled (the default: REF's passes, made "
                   "tile by tile over spatial tiles of up to 8,192 points; the same result as "

@@ -76,6 +76,15 @@ struct Options {
   /// curves of their own; never the case on the paper's data (no shared file changes).
   /// false: REF's rules (for comparison).
   bool remove_fit_outliers = true;
+  /// Do not let a linked open end take a larger fit that conforms only by reaching over another
+  /// stretch of curve: one of 32 points or more whose noise extent (max |residual|) is more than
+  /// 3 times that of the end's last conforming fit of 16 points or more (or than 5 % of that
+  /// fit's reach, on noise-free samples). REF takes it, and its rule F6 then cuts the curve
+  /// reached (docs/algorithm.md "Noisier fits of open ends": an open arc beside a closed curve
+  /// joined into it, bot.txt's neck shortcut). Changes 2 of the 29 shared files, both towards
+  /// REF's output count (bot 43 -> 60, REF 62; fish 43 -> 45, REF 46).
+  /// false: REF's rule (for comparison).
+  bool reject_noisier_end_fits = true;
   /// Called now and then with the fraction of samples settled (0..1), from the calling thread;
   /// never lower than the call before (the highest share so far). May throw to stop the run.
   std::function<void(double)> progress;

@@ -133,6 +133,7 @@ def reconstruct(
     max_passes: int = 99999,
     ref_open_ends: bool = False,
     ref_outliers: bool = False,
+    ref_end_fits: bool = False,
     schedule: str = "tiled",
     threads: int = 0,
     progress: Callable[[float], Any] | None = None,
@@ -163,6 +164,11 @@ def reconstruct(
             curve beside it, or grow into a curve of outliers. For comparisons with REF: the same
             result on the paper's data; beside 1 % outliers a dense curve loses about a quarter
             of its samples.
+        ref_end_fits: let a linked open curve end take a larger fit that conforms only by
+            reaching over another stretch of curve (32 points or more, over 3 times as noisy as
+            its last conforming fit), as the authors' program does: the end then links into that
+            curve and cuts it (an open arc beside a closed curve is joined into it). For
+            comparisons with REF: 2 of the paper's 29 files change, both away from REF's count.
         schedule: the visit order of the FitConnect loop. ``"tiled"`` (the default) makes REF's
             passes tile by tile over spatial tiles of up to 8,192 points: the same result as
             ``"reference"`` on inputs of up to 8,192 points; on larger ones the tiles are first
@@ -207,6 +213,8 @@ def reconstruct(
         raise TypeError(f"ref_open_ends must be a bool, got {type(ref_open_ends).__name__}")
     if not isinstance(ref_outliers, (bool, np.bool_)):
         raise TypeError(f"ref_outliers must be a bool, got {type(ref_outliers).__name__}")
+    if not isinstance(ref_end_fits, (bool, np.bool_)):
+        raise TypeError(f"ref_end_fits must be a bool, got {type(ref_end_fits).__name__}")
     if not isinstance(schedule, str):
         raise TypeError(
             f"schedule must be a str, one of {SCHEDULES}, got {type(schedule).__name__}"
@@ -227,6 +235,7 @@ def reconstruct(
         int(max_passes),
         bool(ref_open_ends),
         bool(ref_outliers),
+        bool(ref_end_fits),
         schedule,
         int(threads),
         progress,

@@ -82,6 +82,7 @@ def reconstruct(
     max_passes: int = 99999,
     ref_open_ends: bool = False,
     ref_outliers: bool = False,
+    ref_end_fits: bool = False,
     schedule: str = "tiled",
     threads: int = 0,
     progress: Callable[[float], Any] | None = None,

@@ -92,6 +92,7 @@ def test_reconstruct_signature_is_keyword_only_after_points():
         "max_passes",
         "ref_open_ends",
         "ref_outliers",
+        "ref_end_fits",
         "schedule",
         "threads",
         "progress",

@@ -520,6 +520,12 @@ void visit(ConnectState& st, std::uint32_t p) {
     ++st.counters.fits;
     st.changed = true;
     st.set_state(p, st.fit[p].conforming ? State::conforming : State::nonconforming);
+    // A deviation from REF (docs/algorithm.md "Noisier fits of open ends"): an open end whose
+    // larger fit conforms only by reaching over another stretch of curve, far noisier than its
+    // last conforming fit, does not take it (so F6 cannot cut that curve); J keeps the old one.
+    if (st.reject_noisier_end_fits && old == State::conforming && st.fit[p].conforming &&
+        st.degree(p) == 1 && much_noisier_fit(st.points, p, previous, st.fit[p]))
+      st.set_state(p, State::nonconforming);
   }
   st.counters.operations += st.fit[p].size();
   // An outlier of its own fit (a deviation from REF, docs/algorithm.md "Outliers of their own

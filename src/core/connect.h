@@ -187,6 +187,9 @@ struct ConnectState {
   /// Options::remove_fit_outliers: a pending point whose new fit has it far outside
   /// (PointFit::p_is_outlier) is removed at once.
   bool remove_fit_outliers = true;
+  /// Options::reject_noisier_end_fits: a linked open end's refit that is much noisier than its
+  /// last conforming fit (much_noisier_fit(), features.h) does not conform.
+  bool reject_noisier_end_fits = true;
   /// Termini woken by a blocked open end (unblock_open_end()), each with that end: they grow at
   /// least until the end is in their K (rare, hence a map).
   std::unordered_map<std::uint32_t, std::uint32_t> woken_by;

@@ -59,6 +59,24 @@ bool terminus_by_inconsistency(ConnectState& st, std::uint32_t p, std::uint32_t 
   return true;
 }
 
+bool much_noisier_fit(std::span<const Point> points, std::uint32_t p, const PointFit& before,
+                      const PointFit& after) {
+  if (after.size() < kNoisierEndFitMinSize || before.size() < kNoisierEndFitMinBefore ||
+      !before.exists() || !after.exists())
+    return false;
+  const auto members = [](const PointFit& f) { return f.side.all(); };
+  const double e_after =
+      std::max(std::abs(after.circle.residual(points[p])),
+               residuals(after.circle, points, members(after)).max_abs);
+  double e_before = std::max(std::abs(before.circle.residual(points[p])),
+                             residuals(before.circle, points, members(before)).max_abs);
+  // On noise-free samples e(before) is a rounding error: compare with a share of the reach.
+  double reach = 0.0;
+  for (std::uint32_t q : members(before)) reach = std::max(reach, norm(points[q] - points[p]));
+  e_before = std::max(e_before, kNoisierEndFitFloor * reach);
+  return e_after > kNoisierEndFitFactor * e_before;
+}
+
 namespace {
 
 /// D1 for a CONFORMING p with one link: link the single NONCONFORMING point on its free side as a

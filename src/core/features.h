@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 
 #include "core/connect.h"
 
@@ -17,6 +18,22 @@ std::uint32_t terminus_candidate(const ConnectState& st, std::uint32_t p);
 /// keeps `previous` (its last fit) and becomes a TERMINUS. Returns true if it did.
 bool terminus_by_inconsistency(ConnectState& st, std::uint32_t p, std::uint32_t partner,
                                const PointFit& previous);
+
+/// Whether `after`, the refit of a linked open end p, is much noisier than `before`, its last
+/// conforming fit; visit() then does not let it conform (a deviation from REF, docs/algorithm.md
+/// "Noisier fits of open ends"). Condition 3 is a betweenness test: an end that grows far enough
+/// conforms as soon as its fit's arc reaches past it, also by taking in another curve, which F6
+/// then cuts; such a fit is far noisier than the end's own. True when `after` has
+/// kNoisierEndFitMinSize points or more, `before` kNoisierEndFitMinBefore or more, and
+/// e(after) > kNoisierEndFitFactor x max(e(before), kNoisierEndFitFloor x reach(before)), where
+/// e is the noise extent (max |residual| over the fitted points, p included) and reach the
+/// largest distance from p to a fitted point (the scale where e(before) is a rounding error).
+bool much_noisier_fit(std::span<const Point> points, std::uint32_t p, const PointFit& before,
+                      const PointFit& after);
+inline constexpr std::size_t kNoisierEndFitMinSize = 32;
+inline constexpr std::size_t kNoisierEndFitMinBefore = 16;
+inline constexpr double kNoisierEndFitFactor = 3.0;
+inline constexpr double kNoisierEndFitFloor = 0.05;
 
 /// Rules D1-D3 for a p whose K(p) already holds every other sample, or (`locally`) whose growth
 /// was stopped by the bound on growth (connect.cpp).

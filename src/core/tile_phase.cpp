@@ -50,6 +50,7 @@ TileRun run_tile(ConnectState& st, const SpatialOrder& order, const TiledOrder& 
                   lunrank);
   ts.bound_open_ends = st.bound_open_ends;
   ts.remove_fit_outliers = st.remove_fit_outliers;
+  ts.reject_noisier_end_fits = st.reject_noisier_end_fits;
   TileFrontier frontier(m);
   ts.frontier = &frontier;
   prefetch_neighbours(ts, 1);
