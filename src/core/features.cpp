@@ -59,22 +59,51 @@ bool terminus_by_inconsistency(ConnectState& st, std::uint32_t p, std::uint32_t 
   return true;
 }
 
+namespace {
+
+/// Whether some fitted point of `fit` (p included) lies farther than `t` from its circle or line,
+/// by squared distances (no square root per point; the test runs on many refits of open ends).
+bool any_residual_above(const PointFit& fit, std::span<const Point> points, std::uint32_t p,
+                        double t) {
+  const CircleFit& c = fit.circle;
+  const auto members = fit.side.all();
+  if (c.is_line) {
+    const Point n{c.direction.y, -c.direction.x};
+    if (std::abs(dot(n, points[p] - c.center)) > t) return true;
+    return std::any_of(members.begin(), members.end(),
+                       [&](std::uint32_t q) { return std::abs(dot(n, points[q] - c.center)) > t; });
+  }
+  // |q - c| - r > t or < -t, i.e. |q - c|^2 outside [(r - t)^2, (r + t)^2] (the inner bound only
+  // when t < r).
+  const double outer = (c.radius + t) * (c.radius + t);
+  const double inner = t < c.radius ? (c.radius - t) * (c.radius - t) : -1.0;
+  const auto off = [&](Point q) {
+    const Point d = q - c.center;
+    const double d2 = dot(d, d);
+    return d2 > outer || d2 < inner;
+  };
+  return off(points[p]) ||
+         std::any_of(members.begin(), members.end(), [&](std::uint32_t q) { return off(points[q]); });
+}
+
+}  // namespace
+
 bool much_noisier_fit(std::span<const Point> points, std::uint32_t p, const PointFit& before,
                       const PointFit& after) {
   if (after.size() < kNoisierEndFitMinSize || before.size() < kNoisierEndFitMinBefore ||
       !before.exists() || !after.exists())
     return false;
-  const auto members = [](const PointFit& f) { return f.side.all(); };
-  const double e_after =
-      std::max(std::abs(after.circle.residual(points[p])),
-               residuals(after.circle, points, members(after)).max_abs);
+  const auto members = before.side.all();
   double e_before = std::max(std::abs(before.circle.residual(points[p])),
-                             residuals(before.circle, points, members(before)).max_abs);
+                             residuals(before.circle, points, members).max_abs);
   // On noise-free samples e(before) is a rounding error: compare with a share of the reach.
-  double reach = 0.0;
-  for (std::uint32_t q : members(before)) reach = std::max(reach, norm(points[q] - points[p]));
-  e_before = std::max(e_before, kNoisierEndFitFloor * reach);
-  return e_after > kNoisierEndFitFactor * e_before;
+  double reach2 = 0.0;
+  for (std::uint32_t q : members) {
+    const Point d = points[q] - points[p];
+    reach2 = std::max(reach2, dot(d, d));
+  }
+  e_before = std::max(e_before, kNoisierEndFitFloor * std::sqrt(reach2));
+  return any_residual_above(after, points, p, kNoisierEndFitFactor * e_before);
 }
 
 namespace {
