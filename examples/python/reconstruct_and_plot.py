@@ -8,9 +8,10 @@ generator, each sample moved by up to 1% of the shape's size (the paper's noise 
 few outliers are sprinkled around. The plot shows the input, the curves (closed ones filled
 lightly) and the removed samples. Needs matplotlib; renders headless (Agg backend).
 
-`--arc-radius 2.2` brings the arc closer to the flower and shows the known limitation of open
-curves (README, "Known limitations"): the arc's ends keep growing their neighbourhoods, one of
-them takes in the flower, and the two curves are joined into one open curve.
+`--arc-radius 1.9` brings the arc within a few sample spacings of the petals and shows the known
+limitation of open curves (README, "Known limitations"): the arc's ends keep growing their
+neighbourhoods, one of them links into the flower, and the flower is cut. The authors' rule for
+such ends (`ref_end_fits=True`) does this from 2.2 on, where it joins the two into one open curve.
 """
 
 from __future__ import annotations
@@ -74,8 +75,8 @@ def main() -> None:
     parser.add_argument("--method", default="fitconnect", choices=fitconnect.METHODS)
     parser.add_argument("--seed", type=int, default=2018, help="seed of the sampled shape")
     parser.add_argument("--arc-radius", type=float, default=2.6,
-                        help="radius of the open arc (the flower's petals reach 1.25; at 2.2 the "
-                             "arc's end grows into the flower, a known limitation)")
+                        help="radius of the open arc (the flower's petals reach 1.25; at 1.9 an "
+                             "arc end grows into the flower, a known limitation)")
     args = parser.parse_args()
     points = noisy_shape(args.seed, args.arc_radius)
     result = fitconnect.reconstruct(points, method=args.method)
