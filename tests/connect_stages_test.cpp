@@ -356,6 +356,16 @@ TEST(NoisierEndFit, AFitReachingOverAnotherCurveIsMuchNoisierTheSameCurveIsNot) 
   EXPECT_TRUE(much_noisier_fit(pts, 0, before, noisy));
   EXPECT_FALSE(much_noisier_fit(pts, 0, before, fit_of_nearest(pts, 0, mixed, kNoisierEndFitMinSize - 2)));
   EXPECT_FALSE(much_noisier_fit(pts, 0, fit_of_nearest(pts, 0, first, kNoisierEndFitMinBefore - 2), noisy));
+  // A few far samples are noise, not a curve: fewer than kNoisierEndFitMinOff of them count
+  // for nothing, that many do.
+  for (std::size_t far = 1; far <= kNoisierEndFitMinOff; ++far) {
+    std::vector<Point> spiked = pts;
+    for (std::size_t j = 0; j < far; ++j) spiked[first[30 + 2 * j]].y += 0.3;
+    EXPECT_EQ(much_noisier_fit(spiked, 0, fit_of_nearest(spiked, 0, first, 20),
+                               fit_of_nearest(spiked, 0, first, 60)),
+              far == kNoisierEndFitMinOff)
+        << far << " far samples";
+  }
 }
 
 TEST(NoisierEndFit, OnNoiseFreeSamplesTheLastFitsReachIsTheScale) {

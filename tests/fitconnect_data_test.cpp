@@ -296,18 +296,17 @@ TEST(SharedData, TwoThreadsGiveExactlyTheResultOfOne) {
 }
 
 // Not taking a linked open end's much noisier fit (Options::reject_noisier_end_fits) is for
-// open curves beside other curves; among the shared files it changes the output of bot.txt,
-// whose neck side is no longer cut (docs/algorithm.md "Noisier fits of open ends"), and of
-// fish.txt, both towards REF's output count. Every other file keeps its curves' vertices, and all
-// but Monitor0 their positions too: its run differs by a few visits, so a few fits differ, and 25
-// of its 454 blended positions move (by up to 0.9 % of its diagonal).
-TEST(SharedData, NoisierEndFitsChangeOnlyBotAndFishBothTowardsREFsCount) {
+// open curves beside other curves; among the shared files it changes bot.txt alone, whose neck
+// side is no longer cut (docs/algorithm.md "Noisier fits of open ends"), towards REF's output
+// count. Every other file runs exactly as with REF's rule: same curves, positions, passes and
+// operations.
+TEST(SharedData, NoisierEndFitsChangeOnlyBotTowardsREFsCount) {
   if (!fs::exists(kData / "paper")) GTEST_SKIP() << "shared data not found at " << kData.string();
-  const std::map<std::string, std::size_t> moved = {{"bot.txt", 62}, {"fish.txt", 46}};
+  const std::map<std::string, std::size_t> moved = {{"bot.txt", 62}};
   Options ref;
   ref.reject_noisier_end_fits = false;
   std::size_t files = 0;
-  std::set<std::string> changed, moved_positions;
+  std::set<std::string> changed;
   for (const char* dir : {"paper", "synthetic"}) {
     for (const auto& entry : fs::directory_iterator(kData / dir)) {
       if (entry.path().extension() != ".txt") continue;
@@ -315,12 +314,12 @@ TEST(SharedData, NoisierEndFitsChangeOnlyBotAndFishBothTowardsREFsCount) {
       const auto pts = load(entry.path(), std::string(dir) == "paper");
       const Result r = reconstruct(pts), r_ref = reconstruct(pts, ref);
       const std::string name = entry.path().filename().string();
-      bool same = r.curves.size() == r_ref.curves.size(), same_positions = same;
-      for (std::size_t c = 0; same && c < r.curves.size(); ++c) {
-        same = r.curves[c].indices == r_ref.curves[c].indices;
-        same_positions = same_positions && r.curves[c].points == r_ref.curves[c].points;
-      }
-      if (same && !same_positions) moved_positions.insert(name);
+      bool same = r.curves.size() == r_ref.curves.size() &&
+                  r.stats.passes == r_ref.stats.passes &&
+                  r.stats.operations == r_ref.stats.operations;
+      for (std::size_t c = 0; same && c < r.curves.size(); ++c)
+        same = r.curves[c].indices == r_ref.curves[c].indices &&
+               r.curves[c].points == r_ref.curves[c].points;
       if (same) continue;
       changed.insert(name);
       const auto it = moved.find(name);
@@ -337,8 +336,7 @@ TEST(SharedData, NoisierEndFitsChangeOnlyBotAndFishBothTowardsREFsCount) {
     }
   }
   EXPECT_GE(files, 25u);
-  EXPECT_EQ(changed, (std::set<std::string>{"bot.txt", "fish.txt"}));
-  EXPECT_EQ(moved_positions, (std::set<std::string>{"Monitor0.txt"}));
+  EXPECT_EQ(changed, (std::set<std::string>{"bot.txt"}));
 }
 
 }  // namespace

@@ -214,11 +214,11 @@ Action add_reconstruct_command(CLI::App& app) {
                "outliers.");
   sub->add_flag("--ref-end-fits", args->ref_end_fits,
                "Let a linked open curve end take a larger fit that conforms only by reaching over "
-               "another stretch of curve (of 32 points or more, over 3 times as noisy as its last "
-               "conforming fit), as the authors' program does: the end then links into that curve "
-               "and cuts it (an open arc beside a closed curve is joined into it). For comparisons "
-               "with REF; without it 2 of the paper's 29 files change, both towards REF's output "
-               "count.");
+               "another stretch of curve (of 32 points or more, 4 of them more than 3 times as far "
+               "off as the noise of its last conforming fit), as the authors' program does: the "
+               "end then links into that curve and cuts it (an open arc beside a closed curve is "
+               "joined into it). For comparisons with REF; of the paper's 29 files only bot.txt "
+               "changes (43 vertices with it, 60 without; REF 62).");
   sub->add_option("--schedule", args->schedule,
                   "Visit order of the FitConnect loop: tiled (the default: REF's passes, made "
                   "tile by tile over spatial tiles of up to 8,192 points; the same result as "

@@ -77,12 +77,12 @@ struct Options {
   /// false: REF's rules (for comparison).
   bool remove_fit_outliers = true;
   /// Do not let a linked open end take a larger fit that conforms only by reaching over another
-  /// stretch of curve: one of 32 points or more whose noise extent (max |residual|) is more than
-  /// 3 times that of the end's last conforming fit of 16 points or more (or than 5 % of that
-  /// fit's reach, on noise-free samples). REF takes it, and its rule F6 then cuts the curve
-  /// reached (docs/algorithm.md "Noisier fits of open ends": an open arc beside a closed curve
-  /// joined into it, bot.txt's neck shortcut). Changes 2 of the 29 shared files, both towards
-  /// REF's output count (bot 43 -> 60, REF 62; fish 43 -> 45, REF 46).
+  /// stretch of curve: one of 32 points or more, 4 or more of which lie farther from it than 3
+  /// times the noise extent (max |residual|) of the end's last conforming fit of 16 points or
+  /// more (or than 3 x 5 % of that fit's reach, on noise-free samples). REF takes it, and its
+  /// rule F6 then cuts the curve reached (docs/algorithm.md "Noisier fits of open ends": an open
+  /// arc beside a closed curve joined into it, bot.txt's neck shortcut). Of the 29 shared files
+  /// only bot changes, towards REF's output count (43 -> 60 vertices, REF 62).
   /// false: REF's rule (for comparison).
   bool reject_noisier_end_fits = true;
   /// Called now and then with the fraction of samples settled (0..1), from the calling thread;

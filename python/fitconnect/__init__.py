@@ -165,10 +165,11 @@ def reconstruct(
             result on the paper's data; beside 1 % outliers a dense curve loses about a quarter
             of its samples.
         ref_end_fits: let a linked open curve end take a larger fit that conforms only by
-            reaching over another stretch of curve (32 points or more, over 3 times as noisy as
-            its last conforming fit), as the authors' program does: the end then links into that
-            curve and cuts it (an open arc beside a closed curve is joined into it). For
-            comparisons with REF: 2 of the paper's 29 files change, both away from REF's count.
+            reaching over another stretch of curve (32 points or more, 4 of them more than 3
+            times as far off as the noise of its last conforming fit), as the authors' program
+            does: the end then links into that curve and cuts it (an open arc beside a closed
+            curve is joined into it). For comparisons with REF: of the paper's 29 files only
+            bot.txt changes (43 vertices instead of 60; REF 62).
         schedule: the visit order of the FitConnect loop. ``"tiled"`` (the default) makes REF's
             passes tile by tile over spatial tiles of up to 8,192 points: the same result as
             ``"reference"`` on inputs of up to 8,192 points; on larger ones the tiles are first

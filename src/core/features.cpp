@@ -61,29 +61,27 @@ bool terminus_by_inconsistency(ConnectState& st, std::uint32_t p, std::uint32_t 
 
 namespace {
 
-/// Whether some fitted point of `fit` (p included) lies farther than `t` from its circle or line,
-/// by squared distances (no square root per point; the test runs on many refits of open ends).
-bool any_residual_above(const PointFit& fit, std::span<const Point> points, std::uint32_t p,
-                        double t) {
+/// Whether `enough` or more fitted points of `fit` (p included) lie farther than `t` from its
+/// circle or line, by squared distances (no square root per point; the test runs on many refits
+/// of open ends), stopping at the `enough`-th.
+bool residuals_above(const PointFit& fit, std::span<const Point> points, std::uint32_t p, double t,
+                     std::size_t enough) {
   const CircleFit& c = fit.circle;
-  const auto members = fit.side.all();
-  if (c.is_line) {
-    const Point n{c.direction.y, -c.direction.x};
-    if (std::abs(dot(n, points[p] - c.center)) > t) return true;
-    return std::any_of(members.begin(), members.end(),
-                       [&](std::uint32_t q) { return std::abs(dot(n, points[q] - c.center)) > t; });
-  }
-  // |q - c| - r > t or < -t, i.e. |q - c|^2 outside [(r - t)^2, (r + t)^2] (the inner bound only
-  // when t < r).
+  const Point n{c.direction.y, -c.direction.x};
+  // A circle: |q - c| - r > t or < -t, i.e. |q - c|^2 outside [(r - t)^2, (r + t)^2] (the inner
+  // bound only when t < r).
   const double outer = (c.radius + t) * (c.radius + t);
   const double inner = t < c.radius ? (c.radius - t) * (c.radius - t) : -1.0;
   const auto off = [&](Point q) {
     const Point d = q - c.center;
+    if (c.is_line) return std::abs(dot(n, d)) > t;
     const double d2 = dot(d, d);
     return d2 > outer || d2 < inner;
   };
-  return off(points[p]) ||
-         std::any_of(members.begin(), members.end(), [&](std::uint32_t q) { return off(points[q]); });
+  std::size_t count = off(points[p]) ? 1 : 0;
+  for (std::uint32_t q : fit.side.all())
+    if (count < enough && off(points[q])) ++count;
+  return count >= enough;
 }
 
 }  // namespace
@@ -103,7 +101,7 @@ bool much_noisier_fit(std::span<const Point> points, std::uint32_t p, const Poin
     reach2 = std::max(reach2, dot(d, d));
   }
   e_before = std::max(e_before, kNoisierEndFitFloor * std::sqrt(reach2));
-  return any_residual_above(after, points, p, kNoisierEndFitFactor * e_before);
+  return residuals_above(after, points, p, kNoisierEndFitFactor * e_before, kNoisierEndFitMinOff);
 }
 
 namespace {

@@ -24,16 +24,19 @@ bool terminus_by_inconsistency(ConnectState& st, std::uint32_t p, std::uint32_t 
 /// "Noisier fits of open ends"). Condition 3 is a betweenness test: an end that grows far enough
 /// conforms as soon as its fit's arc reaches past it, also by taking in another curve, which F6
 /// then cuts; such a fit is far noisier than the end's own. True when `after` has
-/// kNoisierEndFitMinSize points or more, `before` kNoisierEndFitMinBefore or more, and
-/// e(after) > kNoisierEndFitFactor x max(e(before), kNoisierEndFitFloor x reach(before)), where
-/// e is the noise extent (max |residual| over the fitted points, p included) and reach the
-/// largest distance from p to a fitted point (the scale where e(before) is a rounding error).
+/// kNoisierEndFitMinSize points or more, `before` kNoisierEndFitMinBefore or more, and at least
+/// kNoisierEndFitMinOff of the points fitted by `after` (p included) lie farther from it than
+/// kNoisierEndFitFactor x max(e(before), kNoisierEndFitFloor x reach(before)), where e is the
+/// noise extent (max |residual| over the fitted points, p included) and reach the largest
+/// distance from p to a fitted point (the scale where e(before) is a rounding error). A few such
+/// points are noise that grows along the curve (the noise model of 1/3 lfs), not another curve.
 bool much_noisier_fit(std::span<const Point> points, std::uint32_t p, const PointFit& before,
                       const PointFit& after);
 inline constexpr std::size_t kNoisierEndFitMinSize = 32;
 inline constexpr std::size_t kNoisierEndFitMinBefore = 16;
 inline constexpr double kNoisierEndFitFactor = 3.0;
 inline constexpr double kNoisierEndFitFloor = 0.05;
+inline constexpr std::size_t kNoisierEndFitMinOff = 4;
 
 /// Rules D1-D3 for a p whose K(p) already holds every other sample, or (`locally`) whose growth
 /// was stopped by the bound on growth (connect.cpp).
