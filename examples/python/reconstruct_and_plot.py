@@ -10,8 +10,9 @@ lightly) and the removed samples. Needs matplotlib; renders headless (Agg backen
 
 `--arc-radius 1.9` brings the arc within a few sample spacings of the petals and shows the known
 limitation of open curves (README, "Known limitations"): the arc's ends keep growing their
-neighbourhoods, one of them links into the flower, and the flower is cut. The authors' rule for
-such ends (`ref_end_fits=True`) does this from 2.2 on, where it joins the two into one open curve.
+neighbourhoods, one of them links into the flower, and the flower is cut. With the authors' rule
+for such ends (`ref_end_fits=True`) this happens already at 2.2, where the two are joined into
+one open curve.
 """
 
 from __future__ import annotations
