@@ -37,16 +37,23 @@ def test_reconstruct_and_plot_writes_a_non_trivial_png(tmp_path):
     assert 0.3 < white < 0.995
 
 
-def test_the_examples_shape_gives_a_closed_flower_and_an_open_arc():
+def _example_module():
+    """The example script as a module (for its noisy_shape()); skips without the built module."""
     if not fitconnect_available():
         import pytest
         pytest.skip("the fitconnect module is not built")
     import importlib.util
-    import fitconnect
 
     spec = importlib.util.spec_from_file_location("example", EXAMPLES / "reconstruct_and_plot.py")
     example = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(example)
+    return example
+
+
+def test_the_examples_shape_gives_a_closed_flower_and_an_open_arc():
+    example = _example_module()
+    import fitconnect
+
     points = example.noisy_shape()  # 400 flower samples, 120 arc samples, 12 outliers
     result = fitconnect.reconstruct(points)
     sizes = sorted(((len(c.indices), bool(c.closed)) for c in result.curves), reverse=True)
@@ -59,3 +66,43 @@ def test_the_examples_shape_gives_a_closed_flower_and_an_open_arc():
     flower = result.curves[[len(c.indices) for c in result.curves].index(sizes[0][0])]
     assert np.all(np.hypot(points[flower.indices, 0], points[flower.indices, 1]) < 1.4)
     assert np.mean(points[arc.indices, 1] > 0.9) > 0.9
+
+
+def _apart(result, points, arc_radius):
+    """The flower is one closed curve of 200 vertices or more, all of them within the petals'
+    reach, the arc one open curve of 50 or more, all of them on the arc, each with at most two of
+    the example's outliers; no other curve has 20 vertices."""
+    radius = np.hypot(points[:, 0], points[:, 1])
+    on_flower = radius < 1.4
+    on_arc = np.abs(np.hypot(points[:, 0], points[:, 1] + 0.4) - arc_radius) < 0.1
+    flowers = arcs = 0
+    for c in result.curves:
+        m = len(c.indices)
+        if m < 20:
+            continue
+        if c.closed and m >= 200 and np.count_nonzero(~on_flower[c.indices]) <= 2:
+            flowers += 1
+        elif not c.closed and m >= 50 and np.count_nonzero(~on_arc[c.indices]) <= 2:
+            arcs += 1
+        else:
+            return False
+    return flowers == 1 and arcs == 1
+
+
+def test_ref_end_fits_reaches_the_core_and_is_checked():
+    # With the arc close to the petals (radius 2.0), an arc end's fit grows until it conforms
+    # across the flower, and REF's rule links it there and cuts the flower; the default does not
+    # take a fit that much noisier than the end's last conforming one (seeds 2018-2037: both
+    # curves right 15 times, 5 with REF's rule).
+    example = _example_module()
+    import pytest
+    import fitconnect
+
+    apart = apart_ref = 0
+    for seed in range(2018, 2038):
+        points = example.noisy_shape(seed, 2.0)
+        apart += _apart(fitconnect.reconstruct(points), points, 2.0)
+        apart_ref += _apart(fitconnect.reconstruct(points, ref_end_fits=True), points, 2.0)
+    assert apart >= 13 and apart_ref <= 7, (apart, apart_ref)
+    with pytest.raises(TypeError, match="ref_end_fits must be a bool"):
+        fitconnect.reconstruct(points, ref_end_fits=1)

@@ -344,59 +344,6 @@ def test_ref_outliers_reaches_the_core_and_is_checked():
         fitconnect.reconstruct(points, ref_outliers="yes")
 
 
-def _flower_and_arc(seed, arc_radius):
-    """The Python example's shape (examples/python/reconstruct_and_plot.py) without its outliers:
-    a noisy five-petal flower (400 samples) and a noisy open arc over it (120), shuffled; also
-    returns which input samples lie on the flower."""
-    rng = np.random.default_rng(seed)
-    t = np.sort(rng.uniform(0, 2 * np.pi, 400))
-    r = 1.0 + 0.25 * np.cos(5 * t)
-    flower = np.c_[r * np.cos(t), r * np.sin(t)]
-    s = np.sort(rng.uniform(0.2 * np.pi, 0.8 * np.pi, 120))
-    arc = np.c_[arc_radius * np.cos(s), arc_radius * np.sin(s) - 0.4]
-    points = np.vstack([flower, arc])
-    delta = 0.01 * np.ptp(points, axis=0).max()
-    length = rng.uniform(0, delta, len(points))
-    angle = rng.uniform(0, 2 * np.pi, len(points))
-    points += np.c_[length * np.cos(angle), length * np.sin(angle)]
-    order = rng.permutation(len(points))
-    return points[order], order < 400
-
-
-def _apart(result, on_flower):
-    """The flower is one closed curve of flower samples (200 or more), the arc one open curve of
-    arc samples (50 or more), and no other curve has 20 samples."""
-    flowers = arcs = 0
-    for c in result.curves:
-        m = len(c.indices)
-        if m < 20:
-            continue
-        k = int(np.count_nonzero(on_flower[c.indices]))
-        if k == m and c.closed and m >= 200:
-            flowers += 1
-        elif k == 0 and not c.closed and m >= 50:
-            arcs += 1
-        else:
-            return False
-    return flowers == 1 and arcs == 1
-
-
-def test_ref_end_fits_reaches_the_core_and_is_checked():
-    # With the arc close to the petals, an arc end's fit grows until it conforms across the
-    # flower, and REF's rule links it there and cuts the flower; the default does not take a
-    # fit that much noisier than the end's last conforming one (all 10 seeds apart; none with
-    # REF's rule).
-    apart = apart_ref = 0
-    for seed in range(2018, 2028):
-        points, on_flower = _flower_and_arc(seed, 2.1)
-        apart += _apart(fitconnect.reconstruct(points), on_flower)
-        apart_ref += _apart(fitconnect.reconstruct(points, ref_end_fits=True), on_flower)
-    assert apart >= 9, (apart, apart_ref)
-    assert apart_ref <= 3, (apart, apart_ref)
-    with pytest.raises(TypeError, match="ref_end_fits must be a bool"):
-        fitconnect.reconstruct(points, ref_end_fits=1)
-
-
 def test_schedule_reaches_the_core_and_is_checked():
     # Up to 8,192 points the input is one tile and the tiled schedule visits as REF does; a
     # larger input is cut into tiles (stats["tiles"]), and REF's schedule reports none.

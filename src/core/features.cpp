@@ -79,8 +79,10 @@ bool residuals_above(const PointFit& fit, std::span<const Point> points, std::ui
     return d2 > outer || d2 < inner;
   };
   std::size_t count = off(points[p]) ? 1 : 0;
-  for (std::uint32_t q : fit.side.all())
-    if (count < enough && off(points[q])) ++count;
+  for (std::uint32_t q : fit.side.all()) {
+    if (count >= enough) break;
+    if (off(points[q])) ++count;
+  }
   return count >= enough;
 }
 
