@@ -451,6 +451,11 @@ def test_ctrl_c_stops_a_long_run():
     if not hasattr(signal, "SIGINT") or threading.current_thread() is not threading.main_thread():
         pytest.skip("needs SIGINT delivered to the main thread")
     points = _noisy_circle(1_000_000, 6)
+    # The whole run first (3 s or more here), as the yardstick: a fixed bound would fail on a
+    # machine that other work slows down, which slows both runs alike.
+    start = time.monotonic()
+    fitconnect.reconstruct(points)
+    whole = time.monotonic() - start
     timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
     start = time.monotonic()
     timer.start()
@@ -459,8 +464,9 @@ def test_ctrl_c_stops_a_long_run():
             fitconnect.reconstruct(points)
     finally:
         timer.cancel()
-    # The whole run takes 3 s or more here; an interrupted one stops at its next pass.
-    assert time.monotonic() - start < 2.5
+    # An interrupted run stops at its next pass or finished tile (about 0.5 s in here, alone).
+    interrupted = time.monotonic() - start
+    assert interrupted < 0.6 * whole, (interrupted, whole)
 
 
 def test_max_passes_stops_the_loop_and_says_so():
