@@ -13,6 +13,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <map>
 #include <optional>
@@ -108,14 +109,15 @@ struct Args {
   fs::path data = FITCONNECT_DATA_DIR;
   int runs = 5;
   int seeds = 5;
+  int copies = 20;       ///< jittered copies per file and amplitude in the stability table
   std::string markdown;  ///< also write the tables to this file
-  bool table1 = true, table2 = true, sweep = true;
+  bool table1 = true, table2 = true, sweep = true, stability = true;
 };
 
 [[noreturn]] void usage(const std::string& problem) {
   std::cerr << "paper_tables: " << problem << "\n"
             << "usage: paper_tables [--data DIR] [--runs N] [--seeds K] [--markdown FILE] "
-               "[--only table1,table2,sweep]\n";
+               "[--copies J] [--only table1,table2,sweep,stability]\n";
   std::exit(2);
 }
 
@@ -139,6 +141,8 @@ Args parse_args(int argc, char** argv) {
       a.runs = positive(value());
     } else if (opt == "--seeds") {
       a.seeds = positive(value());
+    } else if (opt == "--copies") {
+      a.copies = positive(value());
     } else if (opt == "--markdown") {
       a.markdown = value();
     } else if (opt == "--only") {
@@ -149,15 +153,19 @@ Args parse_args(int argc, char** argv) {
       a.table1 = list.find(",table1,") != std::string::npos;
       a.table2 = list.find(",table2,") != std::string::npos;
       a.sweep = list.find(",sweep,") != std::string::npos;
-      if (!a.table1 && !a.table2 && !a.sweep) usage("--only takes table1, table2 and/or sweep");
+      a.stability = list.find(",stability,") != std::string::npos;
+      if (!a.table1 && !a.table2 && !a.sweep && !a.stability)
+        usage("--only takes table1, table2, sweep and/or stability");
     } else if (opt == "-h" || opt == "--help") {
       std::cout << "paper_tables: the paper's Table 1, Table 2 and an ε sweep on the shared data, "
                    "REF beside ours (Markdown on stdout).\n"
                    "  --data DIR      shared data folder (default " FITCONNECT_DATA_DIR ")\n"
                    "  --runs N        timed runs per Table 1 file, median reported (default 5)\n"
                    "  --seeds K       samplings per ε in the sweep (default 5)\n"
+                   "  --copies J      jittered copies per file and amplitude in the stability "
+                   "table (default 20)\n"
                    "  --markdown FILE also write the tables to FILE, with a generated-by header\n"
-                   "  --only LIST     some of table1,table2,sweep (default all)\n";
+                   "  --only LIST     some of table1,table2,sweep,stability (default all)\n";
       std::exit(0);
     } else {
       usage("unknown option '" + opt + "'");
@@ -434,6 +442,106 @@ void sweep(const Args& a, std::ostream& out) {
   out << "\n";
 }
 
+/// Median distance from a sample to its nearest other sample (brute force: the shared files hold at
+/// most a few thousand points).
+double median_spacing(const std::vector<Point>& pts) {
+  std::vector<double> nearest;
+  nearest.reserve(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    double best = INFINITY;
+    for (std::size_t j = 0; j < pts.size(); ++j)
+      if (j != i) best = std::min(best, std::hypot(pts[i].x - pts[j].x, pts[i].y - pts[j].y));
+    if (std::isfinite(best) && best > 0) nearest.push_back(best);
+  }
+  return nearest.empty() ? 0.0 : median(nearest);
+}
+
+/// A uniform number in [-1, 1) from splitmix64, so the jittered copies are the same with every
+/// standard library (std:: distributions are not).
+double signed_unit(std::uint64_t& state) {
+  std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  z ^= z >> 31;
+  return static_cast<double>(z >> 11) * 0x1.0p-52 - 1.0;
+}
+
+/// REF's output vertex count: the leading number of Reference::ref_out, or -1.
+long ref_count(const Reference& ref) {
+  char* end = nullptr;
+  const long n = std::strtol(ref.ref_out.c_str(), &end, 10);
+  return end == ref.ref_out.c_str() ? -1 : n;
+}
+
+/// How far the output count is a property of the input: each file reconstructed again with every
+/// coordinate moved by a uniform amount of at most a × its median sample spacing, far below the
+/// noise of the noisy files. Where tiny moves give a wide spread of counts, one count of REF's
+/// (one draw from that spread) says little about how close a reimplementation is (issue 3).
+void stability(const Args& a, std::ostream& out) {
+  constexpr double kAmplitudes[] = {1e-6, 1e-4, 1e-3, 1e-2};
+  out << "## Stability: output counts of slightly moved copies of each file\n\n"
+      << "Each file with a REF count, reconstructed as it is and as " << a.copies
+      << " copies whose coordinates are each moved by a uniform amount in [−a·h, a·h] "
+         "(h = the file's median distance to the nearest other sample; splitmix64, copy c of a "
+         "file seeded with c). Per amplitude a: the output vertex counts of the copies as "
+         "min–median–max, how many lie within ±10 % of REF's count, and how many give other "
+         "curves (number, open/closed) than the file itself. The last column: the smallest a at "
+         "which a copy gives exactly REF's count, and how many do. Paper files with y flipped, "
+         "as REF reads them.\n\n"
+      << "| file | h | REF out | ours |";
+  for (double amp : kAmplitudes) out << " a = " << amp << " |";
+  out << " REF's count exactly |\n|---|---|---|---|";
+  for (std::size_t i = 0; i < std::size(kAmplitudes); ++i) out << "---|";
+  out << "---|\n";
+  for (const fs::path& file : table1_files(a.data)) {
+    const std::string name = file.filename().string();
+    const auto it = references().find(name);
+    if (it == references().end() || ref_count(it->second) < 0) continue;
+    const long ref = ref_count(it->second);
+    const std::vector<Point> pts = read_input(file, file.parent_path().filename() == "paper");
+    const Result base = reconstruct(pts);
+    const std::string base_curves = curve_summary(base);
+    const double h = median_spacing(pts);
+    auto within = [&](std::size_t n) {
+      return std::abs(static_cast<double>(n) - static_cast<double>(ref)) <= 0.1 * static_cast<double>(ref);
+    };
+    out << "| " << name << " | " << std::setprecision(3) << h << " | " << ref << " | "
+        << output_vertices(base) << (within(output_vertices(base)) ? "" : " (out)") << " |";
+    std::string exactly =
+        output_vertices(base) == static_cast<std::size_t>(ref) ? "the file itself" : "–";
+    for (double amp : kAmplitudes) {
+      std::vector<double> counts;
+      int in_bounds = 0, other_curves = 0, exact = 0;
+      for (int c = 1; c <= a.copies; ++c) {
+        std::uint64_t state = static_cast<std::uint64_t>(c);
+        std::vector<Point> moved = pts;
+        for (Point& q : moved) {
+          q.x += amp * h * signed_unit(state);
+          q.y += amp * h * signed_unit(state);
+        }
+        const Result r = reconstruct(moved);
+        counts.push_back(static_cast<double>(output_vertices(r)));
+        in_bounds += within(output_vertices(r)) ? 1 : 0;
+        exact += output_vertices(r) == static_cast<std::size_t>(ref) ? 1 : 0;
+        other_curves += curve_summary(r) != base_curves ? 1 : 0;
+      }
+      const auto [lo, hi] = std::minmax_element(counts.begin(), counts.end());
+      out << " " << fixed(*lo, 0) << "–" << fixed(median(counts), 0) << "–" << fixed(*hi, 0) << ", "
+          << in_bounds << " in ±10 %";
+      if (other_curves > 0) out << ", " << other_curves << " other curves";
+      out << " |";
+      if (exactly == "–" && exact > 0) {
+        std::ostringstream text;
+        text << "a = " << amp << " (" << exact << " of " << a.copies << ")";
+        exactly = text.str();
+      }
+    }
+    out << " " << exactly << " |\n";
+    out.flush();
+  }
+  out << "\n";
+}
+
 std::string today() {
   const std::time_t t = std::time(nullptr);
   char buf[32];
@@ -459,6 +567,7 @@ int main(int argc, char** argv) {
     if (a.table1) emit(table1);
     if (a.table2) emit(table2);
     if (a.sweep) emit(sweep);
+    if (a.stability) emit(stability);
     if (!a.markdown.empty()) {
       std::ofstream f(a.markdown);
       // The command as given (minus the program's path), so the header says how to redo it.

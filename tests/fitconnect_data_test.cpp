@@ -76,7 +76,9 @@ TEST_P(OneClosedCurve, CountWithinToleranceOfRef) {
 // noisier fits of open ends (Options::reject_noisier_end_fits = false). They keep the topology.
 // Rounding the input to float (as REF stores it) changes nothing, and these files have no kNN
 // ties; every file whose operation count differs from the paper's has a sharp corner that is
-// later dissolved.
+// later dissolved. On these two circles the count is not a stable property of the input: copies
+// moved by 1 % of a sample spacing give 12–53 vertices on circle 1r and 15–25 on circle 0.75r
+// (`build/bench/paper_tables --only stability`).
 INSTANTIATE_TEST_SUITE_P(
     Paper, OneClosedCurve,
     testing::Values(RefCase{"paper/Keyboard0.txt", true, 448, 0.10},
