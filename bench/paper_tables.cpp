@@ -485,7 +485,9 @@ void stability(const Args& a, std::ostream& out) {
          "(h = the file's median distance to the nearest other sample; splitmix64, copy c of a "
          "file seeded with c). Per amplitude a: the output vertex counts of the copies as "
          "min–median–max, how many lie within ±10 % of REF's count, and how many give other "
-         "curves (number, open/closed) than the file itself. The last column: the smallest a at "
+         "curves (number, open/closed) than the file itself, and REF's count as a percentile of "
+         "the copies' (the share of copies below it, plus half of those equal to it: 50 % if "
+         "REF's count is typical of ours, 0 % or 100 % if no copy comes near it). The last column: the smallest a at "
          "which a copy gives exactly REF's count, and how many do. Paper files with y flipped, "
          "as REF reads them.\n\n"
       << "| file | h | REF out | ours |";
@@ -511,7 +513,7 @@ void stability(const Args& a, std::ostream& out) {
         output_vertices(base) == static_cast<std::size_t>(ref) ? "the file itself" : "–";
     for (double amp : kAmplitudes) {
       std::vector<double> counts;
-      int in_bounds = 0, other_curves = 0, exact = 0;
+      int in_bounds = 0, other_curves = 0, exact = 0, below = 0;
       for (int c = 1; c <= a.copies; ++c) {
         std::uint64_t state = static_cast<std::uint64_t>(c);
         std::vector<Point> moved = pts;
@@ -523,12 +525,15 @@ void stability(const Args& a, std::ostream& out) {
         counts.push_back(static_cast<double>(output_vertices(r)));
         in_bounds += within(output_vertices(r)) ? 1 : 0;
         exact += output_vertices(r) == static_cast<std::size_t>(ref) ? 1 : 0;
+        below += output_vertices(r) < static_cast<std::size_t>(ref) ? 1 : 0;
         other_curves += curve_summary(r) != base_curves ? 1 : 0;
       }
       const auto [lo, hi] = std::minmax_element(counts.begin(), counts.end());
       out << " " << fixed(*lo, 0) << "–" << fixed(median(counts), 0) << "–" << fixed(*hi, 0) << ", "
           << in_bounds << " in ±10 %";
       if (other_curves > 0) out << ", " << other_curves << " other curves";
+      // Where REF's count falls among the copies' (mid-rank: ties count half).
+      out << ", REF at " << fixed(100.0 * (below + 0.5 * exact) / a.copies, 0) << " %";
       out << " |";
       if (exactly == "–" && exact > 0) {
         std::ostringstream text;

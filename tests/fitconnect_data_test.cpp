@@ -77,8 +77,8 @@ TEST_P(OneClosedCurve, CountWithinToleranceOfRef) {
 // Rounding the input to float (as REF stores it) changes nothing, and these files have no kNN
 // ties; every file whose operation count differs from the paper's has a sharp corner that is
 // later dissolved. On these two circles the count is not a stable property of the input: copies
-// moved by 1 % of a sample spacing give 12–53 vertices on circle 1r and 15–25 on circle 0.75r
-// (`build/bench/paper_tables --only stability`).
+// moved by 0.1 % of a sample spacing give 14–30 vertices on circle 1r (REF's 16 at the 50th
+// percentile) and 17–21 on circle 0.75r (REF's 19 at the 33rd; `paper_tables --only stability`).
 INSTANTIATE_TEST_SUITE_P(
     Paper, OneClosedCurve,
     testing::Values(RefCase{"paper/Keyboard0.txt", true, 448, 0.10},
