@@ -71,7 +71,7 @@ if(FITCONNECT_BUILD_TESTS)
     SKIP_REGULAR_EXPRESSION "shared data not found")
   # Smoke test of the stability table, one copy per amplitude: the circle of noise 0.1r keeps its
   # count (95, REF's) under every move (CMake's regular expressions have no {4}).
-  set(copy " 95–95–95, 1 in ±10 % \\|")
+  set(copy " 95–95–95, 1 in ±10 %, REF at 50 % \\|")
   add_test(NAME bench_paper_tables_stability_smoke COMMAND paper_tables --only stability --copies 1)
   set_tests_properties(bench_paper_tables_stability_smoke PROPERTIES TIMEOUT 120
     PASS_REGULAR_EXPRESSION "\\| tab1_circle_0\\.1r\\.txt \\| [0-9.]+ \\| 95 \\| 95 \\|${copy}${copy}${copy}${copy} the file itself \\|"
