@@ -486,10 +486,10 @@ void stability(const Args& a, std::ostream& out) {
          "file seeded with c). Per amplitude a: the output vertex counts of the copies as "
          "min–median–max, how many lie within ±10 % of REF's count, and how many give other "
          "curves (number, open/closed) than the file itself, and REF's count as a percentile of "
-         "the copies' (the share of copies below it, plus half of those equal to it: 50 % if "
-         "REF's count is typical of ours, 0 % or 100 % if no copy comes near it). The last column: the smallest a at "
-         "which a copy gives exactly REF's count, and how many do. Paper files with y flipped, "
-         "as REF reads them.\n\n"
+         "the copies' (the share of copies below it, plus half of those equal to it: near 50 % "
+         "where REF's count is typical of ours, 0 % or 100 % where every copy lies on one side "
+         "of it). The last column: the smallest a at which a copy gives exactly REF's count, and "
+         "how many do. Paper files with y flipped, as REF reads them.\n\n"
       << "| file | h | REF out | ours |";
   for (double amp : kAmplitudes) out << " a = " << amp << " |";
   out << " REF's count exactly |\n|---|---|---|---|";

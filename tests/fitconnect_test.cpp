@@ -70,6 +70,30 @@ TEST(FitConnect, NoisyCircleStaysOneClosedCurve) {
   }
 }
 
+// The decisions are not made at the rounding of the fits: moving every sample by up to 1e-9 (a
+// sixty-millionth of the sample spacing) leaves every edge where it was, even at δ = 0.5, where
+// moves of a thousandth of the spacing already change the curves (`paper_tables --only
+// stability`: the paper's noisy circles). A rule that compares fitted values too finely would
+// fail this.
+TEST(FitConnect, MovesFarBelowTheSpacingLeaveEveryEdgeAsItWas) {
+  for (double delta : {0.1, 0.25, 0.5}) {
+    for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+      auto pts = circle(100, 1.0);
+      add_noise(pts, delta, seed);
+      const std::set<Edge> base = edges(run(pts));
+      std::mt19937_64 rng(seed + 1000);
+      for (int copy = 0; copy < 3; ++copy) {
+        std::vector<Point> moved = pts;
+        for (Point& q : moved) {
+          q.x += 1e-9 * (2 * uniform01(rng) - 1);
+          q.y += 1e-9 * (2 * uniform01(rng) - 1);
+        }
+        EXPECT_EQ(edges(run(moved)), base) << "delta " << delta << " seed " << seed << " copy " << copy;
+      }
+    }
+  }
+}
+
 // A dense noisy circle (δ = 3h) where REF's rule lets one open end grow for thousands of passes:
 // a 4-8 point loop of noise on its free side, or a terminus whose fit does not reach it, keeps
 // it from linking. The bound on open ends stops it at 1,024 neighbours and clears the blocker
