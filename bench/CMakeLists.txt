@@ -61,6 +61,8 @@ endif()
 # REF's figures beside ours, as Markdown (docs/toolkit.md). Run by hand; ctest smoke-tests Table 1.
 add_executable(paper_tables paper_tables.cpp)
 target_compile_definitions(paper_tables PRIVATE FITCONNECT_DATA_DIR="${FITCONNECT_DATA_DIR}")
+# moved_copies.h: the slightly moved copies of the stability table, shared with the data tests.
+target_include_directories(paper_tables PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(paper_tables PRIVATE fitconnect fitconnect_warnings)
 if(FITCONNECT_BUILD_TESTS)
   # Smoke test of Table 1 and of where REF's run parts from ours (bot's row has a pass number; the

@@ -26,6 +26,7 @@
 #include "fitconnect/io.h"
 #include "fitconnect/metrics.h"
 #include "fitconnect/sample.h"
+#include "moved_copies.h"
 
 namespace fs = std::filesystem;
 using namespace fitconnect;
@@ -442,30 +443,6 @@ void sweep(const Args& a, std::ostream& out) {
   out << "\n";
 }
 
-/// Median distance from a sample to its nearest other sample (brute force: the shared files hold at
-/// most a few thousand points).
-double median_spacing(const std::vector<Point>& pts) {
-  std::vector<double> nearest;
-  nearest.reserve(pts.size());
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    double best = INFINITY;
-    for (std::size_t j = 0; j < pts.size(); ++j)
-      if (j != i) best = std::min(best, std::hypot(pts[i].x - pts[j].x, pts[i].y - pts[j].y));
-    if (std::isfinite(best) && best > 0) nearest.push_back(best);
-  }
-  return nearest.empty() ? 0.0 : median(nearest);
-}
-
-/// A uniform number in [-1, 1) from splitmix64, so the jittered copies are the same with every
-/// standard library (std:: distributions are not).
-double signed_unit(std::uint64_t& state) {
-  std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  z ^= z >> 31;
-  return static_cast<double>(z >> 11) * 0x1.0p-52 - 1.0;
-}
-
 /// REF's output vertex count: the leading number of Reference::ref_out, or -1.
 long ref_count(const Reference& ref) {
   char* end = nullptr;
@@ -503,7 +480,7 @@ void stability(const Args& a, std::ostream& out) {
     const std::vector<Point> pts = read_input(file, file.parent_path().filename() == "paper");
     const Result base = reconstruct(pts);
     const std::string base_curves = curve_summary(base);
-    const double h = median_spacing(pts);
+    const double h = test::median_spacing(pts);
     auto within = [&](std::size_t n) {
       return std::abs(static_cast<double>(n) - static_cast<double>(ref)) <= 0.1 * static_cast<double>(ref);
     };
@@ -513,19 +490,12 @@ void stability(const Args& a, std::ostream& out) {
         output_vertices(base) == static_cast<std::size_t>(ref) ? "the file itself" : "–";
     for (double amp : kAmplitudes) {
       std::vector<double> counts;
-      int in_bounds = 0, other_curves = 0, exact = 0, below = 0;
+      int in_bounds = 0, other_curves = 0, exact = 0;
       for (int c = 1; c <= a.copies; ++c) {
-        std::uint64_t state = static_cast<std::uint64_t>(c);
-        std::vector<Point> moved = pts;
-        for (Point& q : moved) {
-          q.x += amp * h * signed_unit(state);
-          q.y += amp * h * signed_unit(state);
-        }
-        const Result r = reconstruct(moved);
+        const Result r = reconstruct(test::moved_copy(pts, amp * h, static_cast<std::uint64_t>(c)));
         counts.push_back(static_cast<double>(output_vertices(r)));
         in_bounds += within(output_vertices(r)) ? 1 : 0;
         exact += output_vertices(r) == static_cast<std::size_t>(ref) ? 1 : 0;
-        below += output_vertices(r) < static_cast<std::size_t>(ref) ? 1 : 0;
         other_curves += curve_summary(r) != base_curves ? 1 : 0;
       }
       const auto [lo, hi] = std::minmax_element(counts.begin(), counts.end());
@@ -533,7 +503,7 @@ void stability(const Args& a, std::ostream& out) {
           << in_bounds << " in ±10 %";
       if (other_curves > 0) out << ", " << other_curves << " other curves";
       // Where REF's count falls among the copies' (mid-rank: ties count half).
-      out << ", REF at " << fixed(100.0 * (below + 0.5 * exact) / a.copies, 0) << " %";
+      out << ", REF at " << fixed(test::percentile_of(static_cast<double>(ref), counts), 0) << " %";
       out << " |";
       if (exactly == "–" && exact > 0) {
         std::ostringstream text;

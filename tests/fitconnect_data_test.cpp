@@ -2,16 +2,20 @@
 // paper reports it and output counts against the authors' program (REF, data README).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
 #include <set>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "fitconnect/fitconnect.h"
 #include "fitconnect/io.h"
 #include "core/connect.h"
 #include "manifold_check.h"
+#include "moved_copies.h"
 
 namespace fs = std::filesystem;
 using namespace fitconnect;
@@ -78,7 +82,8 @@ TEST_P(OneClosedCurve, CountWithinToleranceOfRef) {
 // ties; every file whose operation count differs from the paper's has a sharp corner that is
 // later dissolved. On these two circles the count is not a stable property of the input: copies
 // moved by 0.1 % of a sample spacing give 14–30 vertices on circle 1r (REF's 16 at the 50th
-// percentile) and 17–21 on circle 0.75r (REF's 19 at the 33rd; `paper_tables --only stability`).
+// percentile) and 17–21 on circle 0.75r (REF's 19 at the 33rd; `paper_tables --only stability`,
+// and the test NoisiestCirclesREFsCountIsTypicalOfSlightlyMovedCopies below).
 INSTANTIATE_TEST_SUITE_P(
     Paper, OneClosedCurve,
     testing::Values(RefCase{"paper/Keyboard0.txt", true, 448, 0.10},
@@ -106,6 +111,35 @@ INSTANTIATE_TEST_SUITE_P(
                     RefCase{"synthetic/tab1_bunny_highnoise.txt", false, 263, 0.10},
                     RefCase{"synthetic/fig10c_bunny_highnoise_srand1.txt", false, 248, 0.10},
                     RefCase{"synthetic/fig4_fig7b_highnoiseclosed.txt", false, 17, 0.30}));
+
+// The two noisiest circles, whose counts differ from REF's by more than 10 % (above): there the
+// count is one draw from a wide spread. 100 copies, each coordinate moved by at most 1e-3 of the
+// median sample spacing (the copies of `paper_tables --only stability`), stay one closed curve,
+// and REF's count is typical of theirs: between their 10th and 90th percentile (today 33 % on
+// circle 0.75r, 50 % on circle 1r). A systematic divergence from REF here would push it out.
+TEST(SharedData, NoisiestCirclesREFsCountIsTypicalOfSlightlyMovedCopies) {
+  const std::pair<const char*, double> cases[] = {{"synthetic/tab1_circle_0.75r.txt", 19},
+                                                  {"synthetic/tab1_circle_1r.txt", 16}};
+  for (const auto& [file, ref] : cases) {
+    REQUIRE_DATA(path, file);
+    const auto pts = load(path, false);
+    const double h = test::median_spacing(pts);
+    ASSERT_GT(h, 0.0);
+    std::vector<double> counts;
+    for (std::uint64_t copy = 1; copy <= 100; ++copy) {
+      const Result r = reconstruct(test::moved_copy(pts, 1e-3 * h, copy));
+      ASSERT_EQ(check_manifold(r, pts.size()), "") << file << " copy " << copy;
+      ASSERT_EQ(r.curves.size(), 1u) << file << " copy " << copy;
+      EXPECT_TRUE(r.curves[0].closed) << file << " copy " << copy;
+      counts.push_back(static_cast<double>(output_count(r)));
+    }
+    const double percentile = test::percentile_of(ref, counts);
+    EXPECT_GT(percentile, 10.0) << file;
+    EXPECT_LT(percentile, 90.0) << file;
+    const auto [lo, hi] = std::minmax_element(counts.begin(), counts.end());
+    EXPECT_LT(*lo, *hi) << file << ": the copies should spread";  // else the test says nothing
+  }
+}
 
 // The paper's Table 1 counts REF's passes ("# Iter") and fitted points ("Operations"). They pin
 // down the whole visit sequence, not just the output: on these files ours are identical.
