@@ -12,6 +12,7 @@
 
 #include "fitconnect/fitconnect.h"
 #include "manifold_check.h"
+#include "moved_copies.h"
 #include "shapes.h"
 
 using namespace fitconnect;
@@ -81,15 +82,9 @@ TEST(FitConnect, MovesFarBelowTheSpacingLeaveEveryEdgeAsItWas) {
       auto pts = circle(100, 1.0);
       add_noise(pts, delta, seed);
       const std::set<Edge> base = edges(run(pts));
-      std::mt19937_64 rng(seed + 1000);
-      for (int copy = 0; copy < 3; ++copy) {
-        std::vector<Point> moved = pts;
-        for (Point& q : moved) {
-          q.x += 1e-9 * (2 * uniform01(rng) - 1);
-          q.y += 1e-9 * (2 * uniform01(rng) - 1);
-        }
-        EXPECT_EQ(edges(run(moved)), base) << "delta " << delta << " seed " << seed << " copy " << copy;
-      }
+      for (std::uint64_t copy = 1; copy <= 3; ++copy)
+        EXPECT_EQ(edges(run(moved_copy(pts, 1e-9, 10 * seed + copy))), base)
+            << "delta " << delta << " seed " << seed << " copy " << copy;
     }
   }
 }
