@@ -247,6 +247,11 @@ if(TARGET fitconnect_cli AND TARGET fitconnect_render AND COMMAND fitconnect_cli
     CODE 2 STDERR "unknown picture extension '.jpg'" REQUIRES cli_render_json)
   fitconnect_cli_test(cli_render_wrong_input ARGS render|${R}/pic.json|--input|${R}/circle.xy|-o|${R}/wrong.png
     CODE 2 STDERR "was it computed from this input" REQUIRES cli_render_json CHECK "absent|${R}/wrong.png")
+  # An error raised inside the plugin (here the picture's folder does not exist) reaches the user
+  # as any other: exit 2 and the message, not an abort (render_plugin.h: no exception crosses).
+  fitconnect_cli_test(cli_render_plugin_error
+    ARGS reconstruct|${R}/small_circle.xy|--method|hnn-crust|-o|${R}/plugin_error.json|--render|${R}/no_such_folder/p.png
+    CODE 2 STDERR "no_such_folder/p.png: cannot create the file" CHECK "absent|${R}/plugin_error.json")
   fitconnect_cli_test(cli_render_bad_layer ARGS reconstruct|${R}/small_circle.xy|--method|hnn-crust|--render|${R}/l.png|--layers|points,bogus
     CODE 2 STDERR "unknown layer 'bogus'" CHECK "absent|${R}/l.png")
   fitconnect_cli_test(cli_render_layers_need_render ARGS reconstruct|${R}/small_circle.xy|--layers|points

@@ -9,6 +9,19 @@ set_target_properties(fitconnect_cli PROPERTIES OUTPUT_NAME fitconnect
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(fitconnect_cli PRIVATE fitconnect CLI11::CLI11 fitconnect_warnings)
 install(TARGETS fitconnect_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The program carries its own copy of the C++ runtime: loading and relocating libstdc++.so took
+# about 0.8 ms of every run, a fifth of a small input's whole process (docs/performance.md,
+# thirty-fourth round). The renderer plugin keeps the shared runtime, so nothing throws across
+# the two (render_plugin.h). The sanitizer presets and the fuzzing build turn it off: their
+# runtimes expect the shared one.
+option(FITCONNECT_STATIC_CXX_RUNTIME "Link the fitconnect program with -static-libstdc++ -static-libgcc" ON)
+if(FITCONNECT_STATIC_CXX_RUNTIME AND NOT FITCONNECT_BUILD_FUZZ)
+  include(CheckLinkerFlag)
+  check_linker_flag(CXX "-static-libstdc++;-static-libgcc" FITCONNECT_HAS_STATIC_CXX_RUNTIME)
+  if(FITCONNECT_HAS_STATIC_CXX_RUNTIME)
+    target_link_options(fitconnect_cli PRIVATE -static-libstdc++ -static-libgcc)
+  endif()
+endif()
 # Pictures (`render`, `reconstruct --render`) when the cairo renderer is built. The program links
 # only the renderer's options; the drawing is a plugin it loads when it draws (renderer.h), so that
 # runs without a picture do not load cairo and its libraries.

@@ -57,7 +57,16 @@ void load_renderer() {
 void draw_picture(const std::filesystem::path& path, std::span<const Point> input,
                   const Result& result, const RenderOptions& options) {
   load_renderer();
-  entry(RenderCall{path, input, result, options});
+  RenderOutcome outcome;
+  entry(RenderCall{path, input, result, options}, outcome);
+  // The plugin's exception, thrown again on this side of the boundary (render_plugin.h).
+  switch (outcome.kind) {
+    case RenderOutcome::ok: return;
+    case RenderOutcome::invalid_input: throw InvalidInput(outcome.message);
+    case RenderOutcome::io_error: throw IoError(outcome.message);
+    case RenderOutcome::internal_error: break;
+  }
+  throw InternalError(outcome.message);
 }
 
 }  // namespace fitconnect::cli
