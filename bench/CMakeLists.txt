@@ -79,3 +79,26 @@ if(FITCONNECT_BUILD_TESTS)
     PASS_REGULAR_EXPRESSION "\\| tab1_circle_0\\.1r\\.txt \\| [0-9.]+ \\| 95 \\| 95 \\|${copy}${copy}${copy}${copy} the file itself \\|"
     SKIP_REGULAR_EXPRESSION "shared data not found")
 endif()
+
+# fit_margin: one sample's fit and its Condition 3 chord margin for a range of neighbourhood sizes
+# (docs/toolkit.md; a research tool beside paper_tables, uses the library's internal make_fit()).
+add_executable(fit_margin fit_margin.cpp)
+target_include_directories(fit_margin PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(fit_margin PRIVATE fitconnect fitconnect_warnings)
+if(FITCONNECT_BUILD_TESTS)
+  # Three samples of the unit circle at angles -0.3, 0, 0.3: the middle one conforms with the
+  # margin of the closed form 2 sin 0.3 - 2 sin 0.15 = 0.29216 (relative 0.4943), the first one
+  # has both neighbours on one side; bad arguments exit 2 with the reason.
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/fit_margin_arc.xy
+       "0.95533648912560598 -0.29552020666133955\n1 0\n0.95533648912560598 0.29552020666133955\n")
+  set(_arc ${CMAKE_CURRENT_BINARY_DIR}/fit_margin_arc.xy)
+  add_test(NAME bench_fit_margin_arc COMMAND fit_margin ${_arc} 1 2)
+  set_tests_properties(bench_fit_margin_arc PROPERTIES
+    PASS_REGULAR_EXPRESSION "\\| 2 \\| circle \\| 1 \\| 0 \\| 2 \\| yes \\| 0\\.292 \\| 0\\.494 \\|")
+  add_test(NAME bench_fit_margin_one_side COMMAND fit_margin ${_arc} 0 2)
+  set_tests_properties(bench_fit_margin_one_side PROPERTIES
+    PASS_REGULAR_EXPRESSION "\\| 2 \\| circle \\| 1 \\| \\| \\| no \\(one side empty\\)")
+  add_test(NAME bench_fit_margin_bad_sample_message COMMAND sh -c "\"$0\" \"$1\" 3 2 2>&1; test $? -eq 2" $<TARGET_FILE:fit_margin> ${_arc})
+  set_tests_properties(bench_fit_margin_bad_sample_message PROPERTIES
+    PASS_REGULAR_EXPRESSION "P = 3 but .*fit_margin_arc\\.xy holds 3 samples")
+endif()
