@@ -82,6 +82,20 @@ if(TARGET fitconnect_cli)
   set(HNN --method|hnn-crust)
   # Program-level options and usage errors.
   fitconnect_cli_test(cli_version ARGS --version STDOUT "^fitconnect [0-9]+\\.[0-9]+\\.[0-9]+\n$")
+  # The references list every option the program's help lists (docs/cli.md, docs/toolkit.md).
+  set(_documented reconstruct|${PROJECT_SOURCE_DIR}/docs/cli.md sample|${PROJECT_SOURCE_DIR}/docs/toolkit.md
+      eval|${PROJECT_SOURCE_DIR}/docs/toolkit.md)
+  if(TARGET fitconnect_render)
+    list(APPEND _documented render|${PROJECT_SOURCE_DIR}/docs/cli.md)
+  endif()
+  foreach(pair IN LISTS _documented)
+    string(REPLACE "|" ";" pair "${pair}")
+    list(GET pair 0 command)
+    list(GET pair 1 doc)
+    add_test(NAME cli_options_documented_${command}
+      COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:fitconnect_cli> -DCOMMAND=${command} -DDOC=${doc}
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/options_documented.cmake)
+  endforeach()
   fitconnect_cli_test(cli_help ARGS --help STDOUT "Example: fitconnect reconstruct.*Usage: fitconnect.*reconstruct.*COMMAND --help")
   fitconnect_cli_test(cli_reconstruct_help ARGS reconstruct|--help
     STDOUT "INPUT.*-o,--output.*--format.*--method.*--no-denoise.*--details.*--quiet.*--max-points.*Examples:.*fitconnect reconstruct points.xy -o curves.json")
