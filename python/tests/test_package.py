@@ -103,3 +103,18 @@ def test_reconstruct_signature_is_keyword_only_after_points():
     assert sig.parameters["denoise"].default is True
     assert sig.parameters["max_work"].default == 0
     assert sig.parameters["schedule"].default == "tiled" == fitconnect.SCHEDULES[0]
+
+
+def test_readme_gives_reconstructs_signature():
+    # README.md's Python section quotes the call with every keyword and its default; it has to
+    # be the runtime's, or a reader tries options that do not exist (or misses ones that do).
+    readme = (SOURCE_ROOT / "README.md").read_text()
+    quoted = re.search(r"`fitconnect\.reconstruct\(points, \*, ([^`]*)\)`", readme)
+    assert quoted, "README.md no longer quotes fitconnect.reconstruct(points, *, ...)"
+    documented = {}
+    for item in quoted.group(1).split(", "):
+        name, default = item.split("=")
+        documented[name] = ast.literal_eval(default)
+    sig = inspect.signature(fitconnect.reconstruct)
+    actual = {n: p.default for n, p in sig.parameters.items() if n != "points"}
+    assert documented == actual
