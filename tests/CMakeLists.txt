@@ -184,6 +184,33 @@ if(TARGET fitconnect_cli)
     STDOUT "110 points -> 1 curve \\(1 closed.*curve 0: closed, 100 vertices.*removed: 10 points \\(10 exact duplicates merged\\)")
 
   # Output formats, each parsed back by cli_fixture.
+  # Several inputs in one run: each result in the -o folder as STEM.EXT, byte-identical to the
+  # result of its own run; a bad input is reported and skipped (exit 2, the others written);
+  # names that would collide, a missing folder, -o -, '-' and --render are refused before any run.
+  fitconnect_cli_test(cli_batch_single_circle ARGS reconstruct|${D}/circle.xy|-o|${D}/single_circle.xy
+    SETUP cli_batch_single)
+  fitconnect_cli_test(cli_batch_single_noisy ARGS reconstruct|${D}/noisy_circle.xy|-o|${D}/single_noisy.xy
+    SETUP cli_batch_single)
+  fitconnect_cli_test(cli_batch ARGS reconstruct|${D}/circle.xy|${D}/noisy_circle.xy|-o|${D}/batch|--format|xy
+    STDOUT "circle\\.xy: [0-9]+ points -> 1 curve.*wrote .*batch/circle\\.xy\n.*noisy_circle\\.xy: [0-9]+ points -> .*wrote .*batch/noisy_circle\\.xy\n$"
+    SAME "${D}/batch/circle.xy|${D}/single_circle.xy|${D}/batch/noisy_circle.xy|${D}/single_noisy.xy"
+    REQUIRES cli_batch_single)
+  fitconnect_cli_test(cli_batch_skips_bad_input
+    ARGS reconstruct|${D}/circle.xy|${D}/bad_line.xy|${D}/noisy_circle.xy|--no-denoise|-o|${D}/batch_skip
+    CODE 2 STDERR "bad_line\\.xy:4: not a number: 'oops'\nfitconnect: 1 of 3 INPUTs failed"
+    STDOUT "wrote .*batch_skip/noisy_circle\\.json\n$"
+    CHECK "check-json|${D}/batch_skip/noisy_circle.json|${D}/noisy_circle.xy")
+  fitconnect_cli_test(cli_batch_same_stem ARGS reconstruct|${D}/small_circle.xy|${D}/small_circle.csv|-o|${D}/batch_same
+    CODE 2 STDERR "small_circle\\.xy and .*small_circle\\.csv would both be written to .*small_circle\\.json"
+    CHECK "absent|${D}/batch_same/small_circle.json")
+  fitconnect_cli_test(cli_batch_overwrites_input ARGS reconstruct|${D}/circle.xy|${D}/ellipse.xy|-o|${D}|--format|xy
+    CODE 2 STDERR "would overwrite the INPUT .*circle\\.xy")
+  fitconnect_cli_test(cli_batch_needs_folder ARGS reconstruct|${D}/circle.xy|${D}/ellipse.xy|-o|${D}/no_such_folder
+    CODE 2 STDERR "with 2 INPUTs, -o must name an existing folder")
+  fitconnect_cli_test(cli_batch_no_stdout ARGS reconstruct|${D}/circle.xy|${D}/ellipse.xy|-o|-
+    CODE 2 STDERR "-o - writes one INPUT's result")
+  fitconnect_cli_test(cli_batch_no_stdin ARGS reconstruct|${D}/circle.xy|-
+    CODE 2 STDERR "standard input \\('-'\\) can only be the one INPUT")
   fitconnect_cli_test(cli_write_json ARGS reconstruct|${D}/small_circle.xy|${HNN}|-o|${D}/rt.json
     CHECK "check-json|${D}/rt.json|${D}/small_circle.xy" SETUP cli_rt_json)
   fitconnect_cli_test(cli_roundtrip_obj ARGS reconstruct|${D}/small_circle.xy|${HNN}|-o|${D}/rt.obj
@@ -268,6 +295,8 @@ if(TARGET fitconnect_cli AND TARGET fitconnect_render AND COMMAND fitconnect_cli
     CODE 2 STDERR "no_such_folder/p.png: cannot create the file" CHECK "absent|${R}/plugin_error.json")
   fitconnect_cli_test(cli_render_bad_layer ARGS reconstruct|${R}/small_circle.xy|--method|hnn-crust|--render|${R}/l.png|--layers|points,bogus
     CODE 2 STDERR "unknown layer 'bogus'" CHECK "absent|${R}/l.png")
+  fitconnect_cli_test(cli_render_one_input ARGS reconstruct|${R}/small_circle.xy|${R}/circle.xy|--render|${R}/two.png
+    CODE 2 STDERR "--render draws one INPUT" CHECK "absent|${R}/two.png")
   fitconnect_cli_test(cli_render_layers_need_render ARGS reconstruct|${R}/small_circle.xy|--layers|points
     CODE 2 STDERR "--render")
   # The renderer is a plugin: a run without a picture does not load cairo (the dynamic loader's

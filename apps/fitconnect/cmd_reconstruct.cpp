@@ -2,10 +2,16 @@
 // them.
 #include <chrono>
 #include <cstdio>
-#include <unistd.h>
+#include <filesystem>
+#include <functional>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <optional>
+#include <string>
+#include <system_error>
+#include <unistd.h>
+#include <vector>
 
 #include "commands.h"
 #include "fitconnect/fitconnect.h"
@@ -19,7 +25,7 @@ namespace fitconnect::cli {
 namespace {
 
 struct ReconstructArgs {
-  std::string input;
+  std::vector<std::string> inputs;  // one, or several (batch: -o names a folder)
   std::string output;
   std::string format;
   std::string method = "fitconnect";
@@ -72,7 +78,7 @@ void print_summary(std::ostream& out, const Result& r, std::size_t n_points) {
            "open curve of n samples needs about n passes)\n";
 }
 
-int run(const ReconstructArgs& a) {
+Options make_options(const ReconstructArgs& a) {
   Options options;
   options.method = parse_method(a.method);
   options.denoise = !a.no_denoise;
@@ -86,61 +92,150 @@ int run(const ReconstructArgs& a) {
   options.schedule = parse_schedule(a.schedule);
   // Progress on standard error (share of samples settled), for long runs: when stderr is a
   // terminal, or forced with --progress. The line is cleared when the run ends.
-  const bool show_progress = !a.quiet && (a.progress || isatty(fileno(stderr)));
-  if (show_progress)
+  if (!a.quiet && (a.progress || isatty(fileno(stderr))))
     options.progress = [](double settled) {
       std::fprintf(stderr, "\rfitconnect: %3.0f%% of samples settled", 100.0 * settled);
       std::fflush(stderr);
     };
-  // Decide the output format before the (possibly long) run, so a typo fails at once.
-  std::optional<Format> format;
-  if (!a.output.empty())
-    format = !a.format.empty() ? parse_format(a.format)
-             : a.output == "-" ? Format::json
-                               : format_from_path(a.output);
+  return options;
+}
 
-#if FITCONNECT_CLI_RENDER
-  std::optional<RenderOptions> picture;  // checked before the run, like the output format
-  if (!a.render.empty()) {
-    image_format_from_path(a.render);
-    load_renderer();  // a missing renderer fails before the run and before any output
-    picture = picture_options(a.picture, std::filesystem::path(a.input).filename().string());
-  }
-#endif
+/// Draws a result over its input into a picture file (empty: no picture).
+using DrawPicture = std::function<void(const std::vector<Point>&, const Result&)>;
+
+/// One input: read, reconstruct, then draw (`draw`, into `picture`), write (`format`, to
+/// `output`) and summarise. `label`: the summary's first line names the input (several inputs
+/// in one run).
+void reconstruct_one(const ReconstructArgs& a, const Options& options, const std::string& input,
+                     const std::string& output, std::optional<Format> format, bool label,
+                     const DrawPicture& draw = {}, const std::string& picture = {}) {
   // The reader stops at the limit, so an oversized file fails before its points are all stored.
-  const std::vector<Point> points = read_points(a.input, ReadOptions{.max_points = options.max_points});
+  const std::vector<Point> points = read_points(input, ReadOptions{.max_points = options.max_points});
   if (points.size() > options.max_points)
-    throw InvalidInput(a.input + ": " + std::to_string(points.size()) +
+    throw InvalidInput(input + ": " + std::to_string(points.size()) +
                        " points, more than --max-points " + std::to_string(options.max_points));
-  // One run per process: the heap can be readied for it (see reserve_heap(); same results). It
-  // grows and advises the heap; the run itself then faults in the 2 MB pages it writes (0.1 ms
-  // each, up to ~3 ms on this VM when the host must back the page: docs/performance.md, 22nd
-  // round). Its time counts as the run's (seconds and the prepare phase).
+  // The heap readied for the run (see reserve_heap(); same results; a later, smaller input
+  // finds it ready). It grows and advises the heap; the run itself then faults in the 2 MB
+  // pages it writes (0.1 ms each, up to ~3 ms on this VM when the host must back the page:
+  // docs/performance.md, 22nd round). Its time counts as the run's (seconds and prepare).
   const auto reserve_start = std::chrono::steady_clock::now();
   reserve_heap(points.size());
   const std::chrono::duration<double> reserve_took = std::chrono::steady_clock::now() - reserve_start;
   Result result = reconstruct(points, options);
   result.stats.seconds += reserve_took.count();
   result.stats.phases.prepare += reserve_took.count();
-  if (show_progress) std::fprintf(stderr, "\r%*s\r", 40, "");
+  if (options.progress) std::fprintf(stderr, "\r%*s\r", 40, "");
 
-#if FITCONNECT_CLI_RENDER
-  if (picture) draw_picture(a.render, points, result, *picture);
-#endif
-  if (format) {
-    write_result(a.output, result, points, *format, WriteOptions{.details = a.details});
-    // With -o - stdout carries the data, so the summary goes to stderr.
-    if (!a.quiet) {
-      std::ostream& log = a.output == "-" ? std::cerr : std::cout;
-      print_summary(log, result, points.size());
-      if (a.output != "-") log << "wrote " << a.output << '\n';
-    }
-  } else if (!a.quiet) {
-    print_summary(std::cout, result, points.size());
+  if (draw) draw(points, result);
+  // With -o - stdout carries the data, so the summary goes to stderr.
+  std::ostream& log = output == "-" ? std::cerr : std::cout;
+  if (format) write_result(output, result, points, *format, WriteOptions{.details = a.details});
+  if (!a.quiet) {
+    if (label) log << input << ": ";
+    print_summary(log, result, points.size());
+    if (format && output != "-") log << "wrote " << output << '\n';
   }
+  if (draw && !a.quiet) log << "wrote " << picture << '\n';
+}
+
+std::string extension_of(Format format) {
+  switch (format) {
+    case Format::json: return ".json";
+    case Format::obj: return ".obj";
+    case Format::xy: return ".xy";
+    case Format::svg: return ".svg";
+    case Format::geojson: return ".geojson";
+  }
+  return ".json";
+}
+
+/// Several inputs in one process (a process start costs several times a small input's run on
+/// this kind of machine: docs/performance.md, thirty-fourth round). Each input's result goes to
+/// FOLDER/STEM.EXT; every name is checked before the first run. An input that fails is reported
+/// and skipped; the exit code then says so (2, or 1 if a failure was internal).
+int reconstruct_many(const ReconstructArgs& a, const Options& options) {
+  const std::string count = std::to_string(a.inputs.size()) + " INPUTs";
+  for (const std::string& input : a.inputs)
+    if (input == "-")
+      throw InvalidInput("standard input ('-') can only be the one INPUT, not one of " + count);
+  if (!a.render.empty())
+    throw InvalidInput("--render draws one INPUT; with " + count +
+                       ", write their results into a folder (-o FOLDER) and draw each with "
+                       "'fitconnect render'");
+  if (a.output == "-")
+    throw InvalidInput("-o - writes one INPUT's result; with " + count +
+                       ", -o names the folder for their results");
+  namespace fs = std::filesystem;
+  std::optional<Format> format;
+  std::vector<std::string> outputs(a.inputs.size());
+  if (!a.output.empty()) {
+    std::error_code error;
+    if (!fs::is_directory(a.output, error))
+      throw InvalidInput(a.output + ": with " + count +
+                         ", -o must name an existing folder, into which each INPUT's result is "
+                         "written as STEM.json (or the --format's extension)");
+    format = a.format.empty() ? Format::json : parse_format(a.format);
+    std::map<fs::path, std::string> taken;
+    for (std::size_t i = 0; i < a.inputs.size(); ++i) {
+      const fs::path out = fs::path(a.output) / (fs::path(a.inputs[i]).stem().string() + extension_of(*format));
+      const fs::path key = fs::weakly_canonical(out, error);
+      if (const auto it = taken.find(key); it != taken.end())
+        throw InvalidInput("the INPUTs " + it->second + " and " + a.inputs[i] + " would both be written to " +
+                           out.string() + " (rename one, or run them separately)");
+      taken.emplace(key, a.inputs[i]);
+      outputs[i] = out.string();
+    }
+    for (const std::string& input : a.inputs)
+      if (const auto it = taken.find(fs::weakly_canonical(input, error)); it != taken.end())
+        throw InvalidInput("the result of " + it->second + " would overwrite the INPUT " + input +
+                           " (choose another -o folder or --format)");
+  }
+  std::size_t failed = 0;
+  bool internal = false;
+  for (std::size_t i = 0; i < a.inputs.size(); ++i) {
+    try {
+      reconstruct_one(a, options, a.inputs[i], outputs[i], format, true);
+      continue;
+    } catch (const InvalidInput& e) {
+      std::cerr << "fitconnect: error: " << e.what() << '\n';
+    } catch (const IoError& e) {
+      std::cerr << "fitconnect: error: " << e.what() << '\n';
+    } catch (const LimitExceeded& e) {
+      std::cerr << a.inputs[i] << ": " << e.what() << '\n';
+    } catch (const std::exception& e) {
+      std::cerr << "fitconnect: internal error: " << a.inputs[i] << ": " << e.what() << '\n';
+      internal = true;
+    }
+    if (options.progress) std::fprintf(stderr, "\r%*s\r", 40, "");
+    ++failed;
+  }
+  if (failed == 0) return kExitOk;
+  std::cerr << "fitconnect: " << failed << " of " << count << " failed (the others' results are "
+            << (format ? "written" : "above") << ")\n";
+  return internal ? kExitInternal : kExitBadInput;
+}
+
+int run(const ReconstructArgs& a) {
+  const Options options = make_options(a);
+  if (a.inputs.size() > 1) return reconstruct_many(a, options);
+  // Decide the output format before the (possibly long) run, so a typo fails at once.
+  std::optional<Format> format;
+  if (!a.output.empty())
+    format = !a.format.empty() ? parse_format(a.format)
+             : a.output == "-" ? Format::json
+                               : format_from_path(a.output);
+  DrawPicture draw;
 #if FITCONNECT_CLI_RENDER
-  if (picture && !a.quiet) (a.output == "-" ? std::cerr : std::cout) << "wrote " << a.render << '\n';
+  if (!a.render.empty()) {  // checked before the run, like the output format
+    image_format_from_path(a.render);
+    load_renderer();  // a missing renderer fails before the run and before any output
+    draw = [&a, picture = picture_options(a.picture, std::filesystem::path(a.inputs[0]).filename().string())](
+               const std::vector<Point>& points, const Result& result) {
+      draw_picture(a.render, points, result, picture);
+    };
+  }
 #endif
+  reconstruct_one(a, options, a.inputs[0], a.output, format, false, draw, a.render);
   return kExitOk;
 }
 
@@ -156,11 +251,15 @@ Action add_reconstruct_command(CLI::App& app) {
       "  fitconnect reconstruct points.xy -o curves.json    # write them (format from the name)\n"
       "  fitconnect reconstruct scan.ply -o - --format obj  # OBJ to standard output\n"
       "  cat points.csv | fitconnect reconstruct - --method hnn-crust -o curves.svg\n"
+      "  fitconnect reconstruct frames/*.xy -o results/       # one results/STEM.json per file\n"
       "Exit codes: 0 success, 2 bad usage, bad input or the --max-work limit reached (message on stderr), 1 internal error.");
-  sub->add_option("INPUT", args->input,
+  sub->add_option("INPUT", args->inputs,
                   "Point file: text (x y per line, separated by spaces, tabs or a comma; '#' "
                   "comments, blank lines and one header line skipped) or PLY (ascii or "
-                  "binary_little_endian). '-' reads standard input.")
+                  "binary_little_endian). '-' reads standard input. Several files are "
+                  "reconstructed one after the other in one process (faster than one process "
+                  "each): -o then names an existing folder, which gets STEM.json (or the "
+                  "--format's extension) per file; a file that fails is reported and skipped.")
       ->required();
   auto* output = sub->add_option(
       "-o,--output", args->output,

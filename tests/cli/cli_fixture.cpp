@@ -89,6 +89,11 @@ void make(const fs::path& dir) {
   auto dup = test::circle(100);
   for (int i = 0; i < 10; ++i) dup.push_back(dup[static_cast<std::size_t>(i)]);
   write(dir / "duplicates.xy", xy_lines(dup));
+  // Empty folders for the results of several inputs in one run.
+  for (const char* folder : {"batch", "batch_skip", "batch_same"}) {
+    fs::remove_all(dir / folder);
+    fs::create_directories(dir / folder);
+  }
 }
 
 /// Curves as polylines (closed ones repeat the first point).
