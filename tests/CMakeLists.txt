@@ -200,6 +200,8 @@ if(TARGET fitconnect_cli)
     CODE 2 STDERR "bad_line\\.xy:4: not a number: 'oops'\nfitconnect: 1 of 3 INPUTs failed"
     STDOUT "wrote .*batch_skip/noisy_circle\\.json\n$"
     CHECK "check-json|${D}/batch_skip/noisy_circle.json|${D}/noisy_circle.xy")
+  fitconnect_cli_test(cli_batch_all_fail ARGS reconstruct|${D}/circle.xy|${D}/ellipse.xy|--max-work|10
+    CODE 2 STDERR "circle\\.xy: fitconnect: stopped after fitting.*ellipse\\.xy: fitconnect: stopped after fitting.*fitconnect: all 2 INPUTs failed\n$")
   fitconnect_cli_test(cli_batch_same_stem ARGS reconstruct|${D}/small_circle.xy|${D}/small_circle.csv|-o|${D}/batch_same
     CODE 2 STDERR "small_circle\\.xy and .*small_circle\\.csv would both be written to .*small_circle\\.json"
     CHECK "absent|${D}/batch_same/small_circle.json")

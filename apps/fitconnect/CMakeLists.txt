@@ -1,6 +1,7 @@
 find_package(CLI11 REQUIRED)
 add_executable(fitconnect_cli
   main.cpp
+  report.cpp
   cmd_reconstruct.cpp
   cmd_sample.cpp
   cmd_eval.cpp

@@ -196,22 +196,18 @@ int reconstruct_many(const ReconstructArgs& a, const Options& options) {
     try {
       reconstruct_one(a, options, a.inputs[i], outputs[i], format, true);
       continue;
-    } catch (const InvalidInput& e) {
-      std::cerr << "fitconnect: error: " << e.what() << '\n';
-    } catch (const IoError& e) {
-      std::cerr << "fitconnect: error: " << e.what() << '\n';
-    } catch (const LimitExceeded& e) {
-      std::cerr << a.inputs[i] << ": " << e.what() << '\n';
-    } catch (const std::exception& e) {
-      std::cerr << "fitconnect: internal error: " << a.inputs[i] << ": " << e.what() << '\n';
-      internal = true;
+    } catch (...) {
+      if (options.progress) std::fprintf(stderr, "\r%*s\r", 40, "");
+      internal |= report_exception(std::current_exception(), a.inputs[i]) == kExitInternal;
     }
-    if (options.progress) std::fprintf(stderr, "\r%*s\r", 40, "");
     ++failed;
   }
   if (failed == 0) return kExitOk;
-  std::cerr << "fitconnect: " << failed << " of " << count << " failed (the others' results are "
-            << (format ? "written" : "above") << ")\n";
+  if (failed == a.inputs.size())
+    std::cerr << "fitconnect: all " << count << " failed\n";
+  else
+    std::cerr << "fitconnect: " << failed << " of " << count << " failed (the others' results are "
+              << (format ? "written" : "above") << ")\n";
   return internal ? kExitInternal : kExitBadInput;
 }
 

@@ -3,7 +3,9 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <exception>
 #include <functional>
+#include <string>
 
 namespace fitconnect::cli {
 
@@ -21,5 +23,11 @@ Action add_render_command(CLI::App& app);  // cmd_render.cpp: only with FITCONNE
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitInternal = 1;
 inline constexpr int kExitBadInput = 2;
+
+/// Prints `failure` on standard error as the tool reports every failure ("fitconnect: error:
+/// ..." for bad input, files and limits, "fitconnect: internal error: ..." for anything else)
+/// and returns its exit code. `source` (an input file) is put in front of a message that does
+/// not already start with it (report.cpp).
+int report_exception(std::exception_ptr failure, const std::string& source = {});
 
 }  // namespace fitconnect::cli

@@ -39,18 +39,8 @@ int main(int argc, char** argv) {
   try {
     for (auto& [sub, action] : commands)
       if (sub->parsed()) return action();
-  } catch (const InvalidInput& e) {
-    std::cerr << "fitconnect: error: " << e.what() << '\n';
-    return cli::kExitBadInput;
-  } catch (const IoError& e) {
-    std::cerr << "fitconnect: error: " << e.what() << '\n';
-    return cli::kExitBadInput;
-  } catch (const LimitExceeded& e) {
-    std::cerr << e.what() << '\n';
-    return cli::kExitBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "fitconnect: internal error: " << e.what() << '\n';
-    return cli::kExitInternal;
+  } catch (...) {
+    return cli::report_exception(std::current_exception());
   }
   return cli::kExitBadInput;
 }
