@@ -159,7 +159,12 @@ if(TARGET fitconnect_cli)
     CHECK "absent|${D}/work_limited.json")
   fitconnect_cli_test(cli_pass_limit
     ARGS reconstruct|${D}/noisy_circle.xy|--max-passes|1
-    STDOUT "note: stopped at the pass limit \\(1 pass, --max-passes\\): the result is partial")
+    STDOUT "note: stopped at the pass limit \\(1 pass, --max-passes\\): the result is partial; raise --max-passes\n")
+  # A cap of 10,000 passes or more is met by noise-free T-junctions: the note says so, and names
+  # the method that keeps them whole (this T needs 14,685 passes).
+  fitconnect_cli_test(cli_pass_limit_t_junction
+    ARGS reconstruct|${D}/t_junction.xy|--max-passes|10000
+    STDOUT "note: stopped at the pass limit \\(10000 passes, --max-passes\\): the result is partial; raise --max-passes\\. So many passes are needed by noise-free drawings with T-junctions or crossings \\(README, Known limitations; --method hnn-crust keeps those whole\\)")
   # REF's growth rule: accepted, and the same curves on a small input (no end reaches 1,024).
   fitconnect_cli_test(cli_ref_open_ends
     ARGS reconstruct|${D}/noisy_circle.xy|--ref-open-ends

@@ -56,6 +56,9 @@ std::string plural(std::size_t n, const char* word) {
   return std::to_string(n) + " " + w + (n == 1 ? "" : w.ends_with("s") ? "es" : "s");
 }
 
+/// A pass cap this high is met only by the inputs the summary's note names.
+constexpr std::uint64_t kManyPasses = 10000;
+
 void print_summary(std::ostream& out, const Result& r, std::size_t n_points) {
   std::size_t closed = 0;
   for (const Curve& c : r.curves) closed += c.closed;
@@ -72,10 +75,18 @@ void print_summary(std::ostream& out, const Result& r, std::size_t n_points) {
   out << "  removed: " << plural(r.removed().size(), "point");
   if (r.stats.duplicates > 0) out << " (" << r.stats.duplicates << " exact duplicates merged)";
   out << '\n';
-  if (r.stats.pass_cap_hit)
+  if (r.stats.pass_cap_hit) {
     out << "  note: stopped at the pass limit (" << plural(r.stats.passes, "pass")
-        << ", --max-passes): the result is partial; raise --max-passes (with --ref-open-ends an "
-           "open curve of n samples needs about n passes)\n";
+        << ", --max-passes): the result is partial; raise --max-passes";
+    // Which inputs get that far (docs/robustness.md, "The shape campaign"): with the default
+    // growth bounds, only dense noise-free T-junctions and crossings, whose ends keep eating
+    // into the curve; with REF's open-end rule also long open curves.
+    if (r.stats.passes >= kManyPasses)
+      out << ". So many passes are needed by noise-free drawings with T-junctions or crossings "
+             "(README, Known limitations; --method hnn-crust keeps those whole), and, with "
+             "--ref-open-ends, by open curves (about one pass per sample)";
+    out << '\n';
+  }
 }
 
 Options make_options(const ReconstructArgs& a) {

@@ -40,6 +40,23 @@ std::string xy_lines(const std::vector<Point>& pts) {
   return out.str();
 }
 
+/// A noise-free T: a bar y = 0, x in [-1, 1) (two samples in three) and a stem x = 0, y in [0, 1),
+/// at positions drawn by splitmix64. Its open ends eat into the curve for thousands of passes
+/// (docs/robustness.md, "The shape campaign"): this one needs 14,685.
+std::vector<Point> t_junction(std::size_t n, std::uint64_t seed) {
+  auto next01 = [&seed] {
+    seed += 0x9E3779B97F4A7C15ull;
+    std::uint64_t z = seed;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1p-53;
+  };
+  std::vector<Point> pts;
+  for (std::size_t i = 0; i < n; ++i)
+    pts.push_back(i % 3 == 2 ? Point{0.0, next01()} : Point{2.0 * next01() - 1.0, 0.0});
+  return pts;
+}
+
 void make(const fs::path& dir) {
   fs::create_directories(dir);
   for (const char* shape : {"circle", "ellipse", "two_curves", "small_circle"})
@@ -89,6 +106,7 @@ void make(const fs::path& dir) {
   auto dup = test::circle(100);
   for (int i = 0; i < 10; ++i) dup.push_back(dup[static_cast<std::size_t>(i)]);
   write(dir / "duplicates.xy", xy_lines(dup));
+  write(dir / "t_junction.xy", xy_lines(t_junction(1800, 1)));
   // Empty folders for the results of several inputs in one run.
   for (const char* folder : {"batch", "batch_skip", "batch_same"}) {
     fs::remove_all(dir / folder);
