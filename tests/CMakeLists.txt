@@ -160,11 +160,19 @@ if(TARGET fitconnect_cli)
   fitconnect_cli_test(cli_pass_limit
     ARGS reconstruct|${D}/noisy_circle.xy|--max-passes|1
     STDOUT "note: stopped at the pass limit \\(1 pass, --max-passes\\): the result is partial; raise --max-passes\n")
-  # A cap of 10,000 passes or more is met by noise-free T-junctions: the note says so, and names
-  # the method that keeps them whole (this T needs 14,685 passes).
+  # A cap of 10,000 passes or more is met by noise-free T-junctions under REF's purges: the note
+  # says so, and names the method that keeps them whole (this T needs 14,685 passes).
   fitconnect_cli_test(cli_pass_limit_t_junction
-    ARGS reconstruct|${D}/t_junction.xy|--max-passes|10000
+    ARGS reconstruct|${D}/t_junction.xy|--ref-purges|--max-passes|10000
     STDOUT "note: stopped at the pass limit \\(10000 passes, --max-passes\\): the result is partial; raise --max-passes\\. So many passes are needed by noise-free drawings with T-junctions or crossings \\(README, Known limitations; --method hnn-crust keeps those whole\\)")
+  # Clean curves are spared from fits that are not clean (Options::spare_clean_curves): on the
+  # noise-free T most samples stay on curves; REF's purges (--ref-purges) eat it from its ends.
+  fitconnect_cli_test(cli_spare_clean_curves
+    ARGS reconstruct|${D}/t_junction.xy|-o|${D}/t_spared.json
+    CHECK "check-kept|${D}/t_spared.json|1300|1800")
+  fitconnect_cli_test(cli_ref_purges
+    ARGS reconstruct|${D}/t_junction.xy|--ref-purges|-o|${D}/t_ref_purges.json
+    CHECK "check-kept|${D}/t_ref_purges.json|0|600")
   # REF's growth rule: accepted, and the same curves on a small input (no end reaches 1,024).
   fitconnect_cli_test(cli_ref_open_ends
     ARGS reconstruct|${D}/noisy_circle.xy|--ref-open-ends
@@ -408,7 +416,7 @@ if(TARGET fitconnect_cli AND COMMAND fitconnect_cli_test)
     STDERR "sampled 5050 points \\(50 outliers\\) from spiral" SETUP cli_outliers_sample)
   fitconnect_cli_test(cli_outliers_default ARGS reconstruct|${S}/outl.xy|-o|${S}/outl_default.json
     STDOUT "5050 points -> 1 curve" REQUIRES cli_outliers_sample SETUP cli_outliers_default)
-  fitconnect_cli_test(cli_outliers_ref ARGS reconstruct|${S}/outl.xy|--ref-outliers|--ref-end-fits|-o|${S}/outl_ref.json
+  fitconnect_cli_test(cli_outliers_ref ARGS reconstruct|${S}/outl.xy|--ref-outliers|--ref-end-fits|--ref-purges|-o|${S}/outl_ref.json
     STDOUT "5050 points -> 1 curve" DIFFERENT "${S}/outl_default.json|${S}/outl_ref.json"
     REQUIRES cli_outliers_default)
   fitconnect_cli_test(cli_outliers_eval ARGS eval|${S}/outl_default.json|--truth|${S}/outl_truth.json|--json

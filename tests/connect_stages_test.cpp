@@ -192,6 +192,56 @@ TEST(FitState, TheOutlierFlagOfMakeFitIsIsFitOutlier) {
   EXPECT_LT(flagged, tested - 50);
 }
 
+// PointFit::clean (Options::spare_clean_curves): kCleanFitMinSize points or more, none farther
+// from the fit than kCleanFitResidual of the reach. Oracle: the residuals of the finished fit.
+// Arcs and straight runs (line fits) of 3-40 points with noise from 1e-6 to 1e-1 of the reach,
+// so that both answers occur near the threshold; NaN-free, so the flag is exactly the oracle's
+// but for rounding at the band's edge (skipped within 1e-9 of it).
+TEST(FitState, TheCleanFlagOfMakeFitIsItsResidualsAgainstItsReach) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::size_t clean = 0, tested = 0;
+  for (int trial = 0; trial < 1200; ++trial) {
+    const std::size_t m = 2 + static_cast<std::size_t>(trial % 39);
+    const bool straight = trial % 4 == 0;
+    const double noise = 0.3 * std::pow(10.0, -1.0 - 5.0 * (0.5 + 0.5 * u(rng)));
+    std::vector<Point> pts;
+    for (std::size_t i = 0; i <= m; ++i) {
+      const double t = 0.3 * u(rng), off = noise * u(rng);
+      pts.push_back(straight ? Point{t, off} : Point{(1.0 + off) * std::cos(t), (1.0 + off) * std::sin(t)});
+    }
+    const auto k = by_distance(pts, 0);
+    const PointFit f = make_fit(pts, 0, k, SideOrder::if_conforming);
+    if (!f.circle.valid) continue;
+    const double reach = distance(pts[0], pts[k.back()]);
+    double largest = std::abs(f.circle.residual(pts[0]));
+    for (std::uint32_t q : k) largest = std::max(largest, std::abs(f.circle.residual(pts[q])));
+    const double band = kCleanFitResidual * reach;
+    if (std::abs(largest - band) < 1e-9 * reach) continue;
+    const bool oracle = f.size() >= kCleanFitMinSize && largest <= band;
+    EXPECT_EQ(f.clean, oracle) << "trial " << trial << (straight ? " (line)" : " (arc)")
+                               << ": " << f.size() << " points, largest residual "
+                               << largest / reach << " of the reach";
+    ++tested;
+    clean += oracle ? 1 : 0;
+  }
+  EXPECT_GT(tested, 1000u);
+  EXPECT_GT(clean, 200u);
+  EXPECT_LT(clean, tested - 200);
+  // Exact samples: a circle arc and a straight run of 6 are clean, of 5 not (three points always
+  // lie on a circle; a fourth and fifth can by chance, in noisy samples).
+  for (std::size_t m : {5u, 6u, 12u}) {
+    std::vector<Point> arc, run;
+    for (std::size_t i = 0; i < m; ++i) {
+      const double t = 0.1 * static_cast<double>(i);
+      arc.push_back({std::cos(t), std::sin(t)});
+      run.push_back({t, 2.0 * t});
+    }
+    EXPECT_EQ(make_fit(arc, 2, by_distance(arc, 2)).clean, m >= kCleanFitMinSize) << m;
+    EXPECT_EQ(make_fit(run, 2, by_distance(run, 2)).clean, m >= kCleanFitMinSize) << m;
+  }
+}
+
 // Oracle for the side lists: a stable sort of K(p) by CircleFit::coordinate() (atan2), p first
 // among ties, read outward. Noisy arcs, scattered clusters and exact ties (repeated positions);
 // one trial in nine has 100-470 points, whose noisy sides are sorted by the radix sort.

@@ -239,7 +239,8 @@ TEST(FitConnect, TiledScheduleIsREFsOnOneTileAndAsCloseToTheTruthOnMany) {
 // growth bound that waits only for such neighbours no longer holds them up. (The growth rule in
 // isolation: removing outliers of their own fit, Options::remove_fit_outliers, also shortens
 // REF's run here, to 465 passes, and so does not taking much noisier fits of open ends,
-// Options::reject_noisier_end_fits, to 466: both are off in both runs.)
+// Options::reject_noisier_end_fits, to 466, and sparing the clean circle from the groups' fits,
+// Options::spare_clean_curves: all three are off in both runs.)
 TEST(FitConnect, OutlierGroupsDoNotHoldEachOtherUp) {
   const std::size_t n = 3000;
   std::vector<Point> pts = circle(n, 1.0);
@@ -251,6 +252,7 @@ TEST(FitConnect, OutlierGroupsDoNotHoldEachOtherUp) {
   Options bounded, ref;
   bounded.remove_fit_outliers = ref.remove_fit_outliers = false;
   bounded.reject_noisier_end_fits = ref.reject_noisier_end_fits = false;
+  bounded.spare_clean_curves = ref.spare_clean_curves = false;
   ref.bound_open_ends = false;
   const Result r = reconstruct(pts, bounded), r_ref = reconstruct(pts, ref);
   ASSERT_EQ(check_manifold(r, pts.size()), "");
@@ -291,6 +293,9 @@ TEST(FitConnect, OutliersBesideACurveAreRemovedInsteadOfCuttingIt) {
     const auto input = shuffled(pts, seed);
     Options ref;
     ref.remove_fit_outliers = false;
+    // REF's rules: sparing the clean spiral from the outliers' fits (Options::spare_clean_curves)
+    // would keep it whole too.
+    ref.spare_clean_curves = false;
     const Result r = reconstruct(input, Options{}), r_ref = reconstruct(input, ref);
     ASSERT_EQ(check_manifold(r, input.size()), "") << "seed " << seed;
     ASSERT_EQ(check_manifold(r_ref, input.size()), "") << "seed " << seed;
@@ -378,6 +383,52 @@ TEST(FitConnect, AnOpenArcBesideANoisyClosedCurveIsNotJoinedIntoIt) {
     EXPECT_TRUE(flower_and_arc_apart(r, shuffle_order(input.size(), seed))) << "seed " << seed;
     EXPECT_EQ(edges(r), edges(r_ref)) << "seed " << seed;
   }
+}
+
+// Options::spare_clean_curves on noise-free T-junctions (tests/shapes.h: a bar of two samples in
+// three, a stem meeting its middle, random positions). Under REF's purges an open end near the
+// junction grows its fit over the other branch, conforms and cuts it, new ends form, and the
+// curve is eaten from its ends; sparing clean curves keeps the branches. Measured (600, 1,000
+// and 1,800 samples, seeds 1-3): 24 of the 27 branches at least half on curves (REF's rule: 8),
+// in 15,020 passes against 47,061.
+TEST(FitConnect, NoiseFreeTJunctionsKeepTheirBranches) {
+  Options ref;
+  ref.spare_clean_curves = false;
+  int kept_branches = 0, kept_branches_ref = 0;
+  std::uint64_t passes = 0, passes_ref = 0;
+  auto branches_kept = [](const std::vector<Point>& pts, const Result& r) {
+    std::vector<char> on(pts.size(), 0);
+    for (const Curve& c : r.curves)
+      for (std::uint32_t i : c.indices) on[i] = 1;
+    int half = 0;
+    for (int b = 0; b < 3; ++b) {  // left bar, right bar, stem
+      std::size_t in = 0, all = 0;
+      for (std::size_t i = 0; i < pts.size(); ++i) {
+        const Point q = pts[i];
+        const int branch = q.x == 0.0 && q.y > 0.0 ? 2 : q.y == 0.0 && q.x < 0.0 ? 0 : q.y == 0.0 ? 1 : -1;
+        if (branch != b) continue;
+        ++all;
+        in += on[i];
+      }
+      half += 2 * in >= all ? 1 : 0;
+    }
+    return half;
+  };
+  for (std::size_t n : {600u, 1000u, 1800u}) {
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      const auto pts = t_junction(n, seed);
+      const Result r = reconstruct(pts, Options{}), r_ref = reconstruct(pts, ref);
+      ASSERT_EQ(check_manifold(r, pts.size()), "") << n << " seed " << seed;
+      ASSERT_EQ(check_manifold(r_ref, pts.size()), "") << n << " seed " << seed;
+      kept_branches += branches_kept(pts, r);
+      kept_branches_ref += branches_kept(pts, r_ref);
+      passes += r.stats.passes;
+      passes_ref += r_ref.stats.passes;
+    }
+  }
+  EXPECT_GE(kept_branches, 21) << kept_branches_ref << " with REF's purges";
+  EXPECT_LE(kept_branches_ref, 14) << kept_branches << " sparing clean curves";
+  EXPECT_LT(2 * passes, passes_ref) << passes << " passes against " << passes_ref;
 }
 
 TEST(FitConnect, OpenQuarterArcStaysOpenWithBothEndsFound) {

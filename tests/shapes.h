@@ -105,4 +105,21 @@ inline std::vector<std::size_t> shuffle_order(std::size_t n, std::uint64_t seed)
   return order;
 }
 
+/// A noise-free T: a bar y = 0, x in [-1, 1) (two samples in three) and a stem x = 0, y in
+/// [0, 1), at positions drawn by splitmix64 (the same on every platform). Its open ends eat into
+/// the curve under REF's purges (docs/robustness.md, "The shape campaign").
+inline std::vector<Point> t_junction(std::size_t n, std::uint64_t seed) {
+  auto next01 = [&seed] {
+    seed += 0x9E3779B97F4A7C15ull;
+    std::uint64_t z = seed;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1p-53;
+  };
+  std::vector<Point> pts;
+  for (std::size_t i = 0; i < n; ++i)
+    pts.push_back(i % 3 == 2 ? Point{0.0, next01()} : Point{2.0 * next01() - 1.0, 0.0});
+  return pts;
+}
+
 }  // namespace fitconnect::test

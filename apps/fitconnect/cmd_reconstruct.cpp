@@ -37,6 +37,7 @@ struct ReconstructArgs {
   bool ref_open_ends = false;
   bool ref_outliers = false;
   bool ref_end_fits = false;
+  bool ref_purges = false;
   std::uint64_t max_points = Options{}.max_points;
   std::uint64_t max_work = 0;
   std::uint64_t max_passes = Options{}.max_passes;
@@ -100,6 +101,7 @@ Options make_options(const ReconstructArgs& a) {
   options.bound_open_ends = !a.ref_open_ends;
   options.remove_fit_outliers = !a.ref_outliers;
   options.reject_noisier_end_fits = !a.ref_end_fits;
+  options.spare_clean_curves = !a.ref_purges;
   options.schedule = parse_schedule(a.schedule);
   // Progress on standard error (share of samples settled), for long runs: when stderr is a
   // terminal, or forced with --progress. The line is cleared when the run ends.
@@ -325,6 +327,13 @@ Action add_reconstruct_command(CLI::App& app) {
                "end then links into that curve and cuts it (an open arc beside a closed curve is "
                "joined into it). For comparisons with REF; of the paper's 29 files only bot.txt "
                "changes (43 vertices with it, 60 without; REF 62).");
+  sub->add_flag("--ref-purges", args->ref_purges,
+               "Let a fit that is not clean cut a clean stretch of curve (a fit of 6 points or more "
+               "that none leaves by more than 1/1000 of its reach), as the authors' program does, "
+               "and let a linked point take such a fit. For comparisons with REF; the same result "
+               "on the paper's data (noisy samples have no clean fits), but noise-free drawings "
+               "with junctions are eaten from their ends (a T of 1,800 samples keeps 266 of them "
+               "instead of 1,369).");
   sub->add_option("--schedule", args->schedule,
                   "Visit order of the FitConnect loop: tiled (the default: REF's passes, made "
                   "tile by tile over spatial tiles of up to 8,192 points; the same result as "

@@ -134,6 +134,7 @@ def reconstruct(
     ref_open_ends: bool = False,
     ref_outliers: bool = False,
     ref_end_fits: bool = False,
+    ref_purges: bool = False,
     schedule: str = "tiled",
     threads: int = 0,
     progress: Callable[[float], Any] | None = None,
@@ -170,6 +171,12 @@ def reconstruct(
             does: the end then links into that curve and cuts it (an open arc beside a closed
             curve is joined into it). For comparisons with REF: of the paper's 29 files only
             bot.txt changes (43 vertices instead of 60; REF 62).
+        ref_purges: let a fit that is not clean cut a clean stretch of curve (a fit of 6 points
+            or more that none leaves by more than 1/1000 of its reach), as the authors' program
+            does, and let a linked point take such a fit. For comparisons with REF: the same
+            result on the paper's data (noisy samples have no clean fits); noise-free drawings
+            with junctions are eaten from their ends (a T of 1,800 samples keeps 266 of them
+            instead of 1,369).
         schedule: the visit order of the FitConnect loop. ``"tiled"`` (the default) makes REF's
             passes tile by tile over spatial tiles of up to 8,192 points: the same result as
             ``"reference"`` on inputs of up to 8,192 points; on larger ones the tiles are first
@@ -216,6 +223,8 @@ def reconstruct(
         raise TypeError(f"ref_outliers must be a bool, got {type(ref_outliers).__name__}")
     if not isinstance(ref_end_fits, (bool, np.bool_)):
         raise TypeError(f"ref_end_fits must be a bool, got {type(ref_end_fits).__name__}")
+    if not isinstance(ref_purges, (bool, np.bool_)):
+        raise TypeError(f"ref_purges must be a bool, got {type(ref_purges).__name__}")
     if not isinstance(schedule, str):
         raise TypeError(
             f"schedule must be a str, one of {SCHEDULES}, got {type(schedule).__name__}"
@@ -237,6 +246,7 @@ def reconstruct(
         bool(ref_open_ends),
         bool(ref_outliers),
         bool(ref_end_fits),
+        bool(ref_purges),
         schedule,
         int(threads),
         progress,

@@ -39,6 +39,7 @@ def reconstruct(
     ref_open_ends: bool = False,
     ref_outliers: bool = False,
     ref_end_fits: bool = False,
+    ref_purges: bool = False,
     schedule: str = "tiled",
     threads: int = 0,
     progress: Callable[[float], Any] | None = None,

@@ -93,6 +93,7 @@ def test_reconstruct_signature_is_keyword_only_after_points():
         "ref_open_ends",
         "ref_outliers",
         "ref_end_fits",
+        "ref_purges",
         "schedule",
         "threads",
         "progress",
@@ -118,3 +119,32 @@ def test_readme_gives_reconstructs_signature():
     sig = inspect.signature(fitconnect.reconstruct)
     actual = {n: p.default for n, p in sig.parameters.items() if n != "points"}
     assert documented == actual
+
+
+def test_ref_purges_reaches_the_core_and_is_checked():
+    # A noise-free T (a bar and a stem meeting its middle, splitmix64 positions as in
+    # tests/shapes.h): sparing clean curves keeps most samples on curves; REF's purges
+    # (ref_purges=True) eat the T from its ends.
+    mask = (1 << 64) - 1
+    state = 1
+
+    def next01():
+        nonlocal state
+        state = (state + 0x9E3779B97F4A7C15) & mask
+        z = state
+        z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & mask
+        z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & mask
+        return ((z ^ (z >> 31)) >> 11) * 2.0**-53
+
+    import numpy as np
+    import pytest
+
+    rows = []
+    for i in range(1800):
+        rows.append((0.0, next01()) if i % 3 == 2 else (2.0 * next01() - 1.0, 0.0))
+    points = np.array(rows)
+    kept = sum(len(c.indices) for c in fitconnect.reconstruct(points).curves)
+    kept_ref = sum(len(c.indices) for c in fitconnect.reconstruct(points, ref_purges=True).curves)
+    assert kept >= 1300 and kept_ref <= 600, (kept, kept_ref)
+    with pytest.raises(TypeError, match="ref_purges must be a bool"):
+        fitconnect.reconstruct(points, ref_purges=1)

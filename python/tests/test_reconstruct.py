@@ -337,8 +337,10 @@ def test_ref_outliers_reaches_the_core_and_is_checked():
         return sum(int(np.count_nonzero(order[c.indices] < n)) for c in r.curves)
 
     ours = fitconnect.reconstruct(points)
-    ref = fitconnect.reconstruct(points, ref_outliers=True)
-    assert spiral_on_curves(ours) >= 0.95 * n  # 4,964 of 5,000
+    # REF's rules: sparing the clean spiral from the outliers' fits (ref_purges=False) would
+    # keep it whole too.
+    ref = fitconnect.reconstruct(points, ref_outliers=True, ref_purges=True)
+    assert spiral_on_curves(ours) >= 0.95 * n  # 4,987 of 5,000
     assert spiral_on_curves(ours) > spiral_on_curves(ref) + n // 10  # REF's rule: 3,426
     with pytest.raises(TypeError, match="ref_outliers must be a bool"):
         fitconnect.reconstruct(points, ref_outliers="yes")

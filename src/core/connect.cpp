@@ -65,8 +65,34 @@ void purge(ConnectState& st, std::uint32_t x, int s) {
   foreign.clear();
   for (std::uint32_t y : list)
     if (is_on_curve(st.state[y]) && !st.chain_marks.has(y, walked)) foreign.push_back(y);
+  // A deviation from REF (docs/algorithm.md "Clean curves"): a fit that is not clean does not cut
+  // a curve point whose fit is.
+  const bool spare = st.spare_clean_curves && st.clean_fixed_count > 0 && !st.fit[x].clean;
   for (std::uint32_t y : foreign)
-    if (is_on_curve(st.state[y])) unlink_all(st, y);  // an earlier cut may have freed it already
+    if (is_on_curve(st.state[y]) && !(spare && st.clean_fixed[y]))
+      unlink_all(st, y);  // an earlier cut may have freed it already
+}
+
+/// Options::spare_clean_curves, for a linked p whose new conforming fit is not clean: true when
+/// that fit holds a curve point with a clean fit that is not on p's chain on its side, which F6
+/// would cut (docs/algorithm.md "Clean curves").
+bool holds_foreign_clean_curve(const ConnectState& st, std::uint32_t p) {
+  const PointFit& f = st.fit[p];
+  // Most fits hold no clean curve point at all: one pass over bytes decides that.
+  bool any = false;
+  for (std::uint32_t y : f.side.all()) any |= st.clean_fixed[y] != 0;
+  if (!any) return false;
+  for (int i = 0; i < 2; ++i) {
+    const auto list = f.side[i];
+    // The chain on side i starts at the partner in that list (F4 puts it in slot i after F).
+    int slot = -1;
+    for (int t = 0; t < 2; ++t)
+      if (st.links[p][t] != kNone && st.side_in(p, st.links[p][t]) == i) slot = t;
+    const std::uint32_t walked = slot >= 0 ? mark_chain(st, p, slot, list) : st.chain_marks.fresh();
+    for (std::uint32_t y : list)
+      if (st.clean_fixed[y] && !st.chain_marks.has(y, walked)) return true;
+  }
+  return false;
 }
 
 /// F: UpdateFarthestConsistentNeighbors and the rules that follow it (§5.4 F1-F7).
@@ -341,6 +367,14 @@ ConnectState::ConnectState(const NeighborIndex& idx, std::unique_ptr<VisitSchedu
   chain_marks.stamp = large_vector<std::uint32_t>(idx.size(), 0u);
   consistent_marks.stamp = large_vector<std::uint32_t>(idx.size(), 0u);
   waits_at_bound = large_vector<std::uint8_t>(idx.size(), std::uint8_t{0});
+  clean_fixed = large_vector<std::uint8_t>(idx.size(), std::uint8_t{0});
+}
+
+void ConnectState::note_clean_fixed(std::uint32_t p) {
+  const std::uint8_t now = is_on_curve(state[p]) && fit[p].clean ? 1 : 0;
+  clean_fixed_count += now;
+  clean_fixed_count -= clean_fixed[p];
+  clean_fixed[p] = now;
 }
 
 namespace {
@@ -383,6 +417,7 @@ void ConnectState::set_state(std::uint32_t p, State s) {
   // Linked points' lists are walked in order by their partners' rules (F5, F6, blending); a
   // NONCONFORMING fit is left unordered until then (make_fit, SideOrder::if_conforming).
   if (s == State::curve || s == State::terminus || s == State::corner) order_sides(fit[p], points, p);
+  note_clean_fixed(p);
   changed = true;
   if (was && !is_pending(s)) pending->erase(p);
   if (!was && is_pending(s)) pending->insert(p);
@@ -528,6 +563,13 @@ void visit(ConnectState& st, std::uint32_t p) {
       st.set_state(p, State::nonconforming);
   }
   st.counters.operations += st.fit[p].size();
+  // A deviation from REF (docs/algorithm.md "Clean curves"): a linked point does not take a fit
+  // that is not clean if it holds a clean stretch of another curve (F6 would cut it); J keeps
+  // the last fit.
+  if (grew && st.spare_clean_curves && st.clean_fixed_count > 0 &&
+      st.state[p] == State::conforming && st.degree(p) > 0 && !st.fit[p].clean &&
+      holds_foreign_clean_curve(st, p))
+    st.set_state(p, State::nonconforming);
   // An outlier of its own fit (a deviation from REF, docs/algorithm.md "Outliers of their own
   // fit"): its neighbourhood is a good fit of some curve, but p itself lies far outside it. If
   // the fit conforms (p's projection lies inside the arc), p would link, and its fit would cut

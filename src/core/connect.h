@@ -190,6 +190,17 @@ struct ConnectState {
   /// Options::reject_noisier_end_fits: a linked open end's refit that is much noisier than its
   /// last conforming fit (much_noisier_fit(), features.h) does not conform.
   bool reject_noisier_end_fits = true;
+  /// Options::spare_clean_curves: F6 does not cut a curve point with a clean fit for a purging
+  /// point whose fit is not, nor does a linked point take such a fit that would hold one off its
+  /// chain (docs/algorithm.md "Clean curves").
+  bool spare_clean_curves = true;
+  /// 1 where the sample is on a curve (is_on_curve()) with a clean fit (PointFit::clean), kept in
+  /// step by set_state() (a fixed point is not refitted), and how many there are: on noisy
+  /// samples none, and the rule costs nothing.
+  std::vector<std::uint8_t> clean_fixed;
+  std::size_t clean_fixed_count = 0;
+  /// Sets clean_fixed[p] from p's state and fit.
+  void note_clean_fixed(std::uint32_t p);
   /// Termini woken by a blocked open end (unblock_open_end()), each with that end: they grow at
   /// least until the end is in their K (rare, hence a map).
   std::unordered_map<std::uint32_t, std::uint32_t> woken_by;

@@ -99,6 +99,7 @@ Connection run_fitconnect(const NeighborIndex& index, const SpatialOrder& order,
   st.bound_open_ends = options.bound_open_ends;
   st.remove_fit_outliers = options.remove_fit_outliers;
   st.reject_noisier_end_fits = options.reject_noisier_end_fits;
+  st.spare_clean_curves = options.spare_clean_curves;
   const unsigned threads = resolve_threads(options.threads);
   // The settled share can fall back a little (a purge makes settled samples pending again); a
   // progress display should not, so the caller sees the highest share so far.

@@ -51,6 +51,7 @@ TileRun run_tile(ConnectState& st, const SpatialOrder& order, const TiledOrder& 
   ts.bound_open_ends = st.bound_open_ends;
   ts.remove_fit_outliers = st.remove_fit_outliers;
   ts.reject_noisier_end_fits = st.reject_noisier_end_fits;
+  ts.spare_clean_curves = st.spare_clean_curves;
   TileFrontier frontier(m);
   ts.frontier = &frontier;
   prefetch_neighbours(ts, 1);
@@ -82,9 +83,11 @@ TileRun run_tile(ConnectState& st, const SpatialOrder& order, const TiledOrder& 
       st.knn[g].assign(std::move(whole));
     }
     st.waits_at_bound[g] = ts.waits_at_bound[i];
+    st.clean_fixed[g] = ts.clean_fixed[i];
     run.deferred += is_pending(ts.state[i]) ? 1 : 0;
   }
   const std::lock_guard lock(shared);
+  st.clean_fixed_count += ts.clean_fixed_count;
   // R(q) of a sample of this tile holds samples of this tile only, in the tile's order of
   // insertion: the order of tiles merged does not change any list.
   for (std::uint32_t q = 0; q < m; ++q)

@@ -6,6 +6,7 @@
 //   cli_fixture check-obj FILE.obj RESULT.json OBJ polylines equal the JSON curves
 //   cli_fixture check-svg FILE.svg RESULT.json well-formed, one polyline per curve, a dot per input
 //   cli_fixture check-geojson FILE RESULT.json one LineString per curve
+//   cli_fixture check-kept RESULT.json MIN MAX  MIN..MAX samples on curves
 //   cli_fixture absent PATH                    PATH does not exist
 // Prints "ok: ..." and exits 0 on success; prints the reason and exits 1 otherwise.
 #include <cstring>
@@ -38,23 +39,6 @@ std::string xy_lines(const std::vector<Point>& pts) {
   out.precision(17);
   for (const Point& p : pts) out << p.x << ' ' << p.y << '\n';
   return out.str();
-}
-
-/// A noise-free T: a bar y = 0, x in [-1, 1) (two samples in three) and a stem x = 0, y in [0, 1),
-/// at positions drawn by splitmix64. Its open ends eat into the curve for thousands of passes
-/// (docs/robustness.md, "The shape campaign"): this one needs 14,685.
-std::vector<Point> t_junction(std::size_t n, std::uint64_t seed) {
-  auto next01 = [&seed] {
-    seed += 0x9E3779B97F4A7C15ull;
-    std::uint64_t z = seed;
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1p-53;
-  };
-  std::vector<Point> pts;
-  for (std::size_t i = 0; i < n; ++i)
-    pts.push_back(i % 3 == 2 ? Point{0.0, next01()} : Point{2.0 * next01() - 1.0, 0.0});
-  return pts;
 }
 
 void make(const fs::path& dir) {
@@ -106,7 +90,8 @@ void make(const fs::path& dir) {
   auto dup = test::circle(100);
   for (int i = 0; i < 10; ++i) dup.push_back(dup[static_cast<std::size_t>(i)]);
   write(dir / "duplicates.xy", xy_lines(dup));
-  write(dir / "t_junction.xy", xy_lines(t_junction(1800, 1)));
+  // A noise-free T (tests/shapes.h): under REF's purges (--ref-purges) it needs 14,685 passes.
+  write(dir / "t_junction.xy", xy_lines(test::t_junction(1800, 1)));
   // Empty folders for the results of several inputs in one run.
   for (const char* folder : {"batch", "batch_skip", "batch_same"}) {
     fs::remove_all(dir / folder);
@@ -232,6 +217,14 @@ int main(int argc, char** argv) {
       failure = check_svg(argv[2], argv[3]);
     } else if (cmd == "check-geojson") {
       failure = check_geojson(argv[2], argv[3]);
+    } else if (cmd == "check-kept" && argc >= 5) {
+      // The samples on curves number between MIN and MAX.
+      const Result r = read_result_json(argv[2]);
+      std::size_t kept = 0;
+      for (const Curve& c : r.curves) kept += c.indices.size();
+      const auto lo = std::stoul(argv[3]), hi = std::stoul(argv[4]);
+      if (kept < lo || kept > hi)
+        failure = std::to_string(kept) + " samples on curves, not in [" + argv[3] + ", " + argv[4] + "]";
     } else {
       failure = "unknown command " + cmd;
     }
