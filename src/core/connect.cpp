@@ -367,11 +367,15 @@ ConnectState::ConnectState(const NeighborIndex& idx, std::unique_ptr<VisitSchedu
   chain_marks.stamp = large_vector<std::uint32_t>(idx.size(), 0u);
   consistent_marks.stamp = large_vector<std::uint32_t>(idx.size(), 0u);
   waits_at_bound = large_vector<std::uint8_t>(idx.size(), std::uint8_t{0});
-  clean_fixed = large_vector<std::uint8_t>(idx.size(), std::uint8_t{0});
 }
 
 void ConnectState::note_clean_fixed(std::uint32_t p) {
   const std::uint8_t now = is_on_curve(state[p]) && fit[p].clean ? 1 : 0;
+  // Allocated with the first clean fixed point: most noisy inputs never have one.
+  if (clean_fixed.empty()) {
+    if (!now) return;
+    clean_fixed.assign(size(), 0);
+  }
   clean_fixed_count += now;
   clean_fixed_count -= clean_fixed[p];
   clean_fixed[p] = now;

@@ -196,7 +196,7 @@ struct ConnectState {
   bool spare_clean_curves = true;
   /// 1 where the sample is on a curve (is_on_curve()) with a clean fit (PointFit::clean), kept in
   /// step by set_state() (a fixed point is not refitted), and how many there are: on noisy
-  /// samples none, and the rule costs nothing.
+  /// samples none, and the rule costs nothing (the bytes are allocated with the first one).
   std::vector<std::uint8_t> clean_fixed;
   std::size_t clean_fixed_count = 0;
   /// Sets clean_fixed[p] from p's state and fit.

@@ -294,7 +294,7 @@ PointFit make_fit(std::span<const Point> points, std::uint32_t p,
   // PointFit::clean: every fitted point within `clean_band` of the fit (p's own residual is
   // tested below; a NaN anywhere leaves the fit not clean).
   const bool clean_test = n + 1 >= kCleanFitMinSize;
-  const double clean_band = kCleanFitResidual * distance(gathered[0], gathered[n]);
+  const double clean_band = clean_test ? kCleanFitResidual * distance(gathered[0], gathered[n]) : 0.0;
   bool clean = false;
   if (c.is_line) {
     for (std::size_t j = 0; j < n; ++j) place(j, order_key(c, gathered[0], gathered[j + 1]));

@@ -83,7 +83,7 @@ TileRun run_tile(ConnectState& st, const SpatialOrder& order, const TiledOrder& 
       st.knn[g].assign(std::move(whole));
     }
     st.waits_at_bound[g] = ts.waits_at_bound[i];
-    st.clean_fixed[g] = ts.clean_fixed[i];
+    if (!ts.clean_fixed.empty() && ts.clean_fixed[i]) st.clean_fixed[g] = 1;
     run.deferred += is_pending(ts.state[i]) ? 1 : 0;
   }
   const std::lock_guard lock(shared);
@@ -106,6 +106,8 @@ TilePhaseCounters run_tile_phase(ConnectState& st, const SpatialOrder& order,
                                  const std::function<void(double)>& progress) {
   const std::size_t tiles = order.tile_start.size();
   st.prefetched = large_vector<std::uint32_t>(kPrefetched * st.size());
+  // The tiles set their clean fixed points' bytes concurrently (each its own): allocated here.
+  if (st.spare_clean_curves) st.clean_fixed.assign(st.size(), 0);
   std::atomic<std::size_t> next{0};
   std::mutex shared;
   TilePhaseCounters out;
