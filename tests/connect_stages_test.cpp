@@ -192,12 +192,12 @@ TEST(FitState, TheOutlierFlagOfMakeFitIsIsFitOutlier) {
   EXPECT_LT(flagged, tested - 50);
 }
 
-// PointFit::clean (Options::spare_clean_curves): kCleanFitMinSize points or more, none farther
+// is_clean_fit() (Options::spare_clean_curves): kCleanFitMinSize points or more, none farther
 // from the fit than kCleanFitResidual of the reach. Oracle: the residuals of the finished fit.
 // Arcs and straight runs (line fits) of 3-40 points with noise from 1e-6 to 1e-1 of the reach,
-// so that both answers occur near the threshold; NaN-free, so the flag is exactly the oracle's
-// but for rounding at the band's edge (skipped within 1e-9 of it).
-TEST(FitState, TheCleanFlagOfMakeFitIsItsResidualsAgainstItsReach) {
+// so that both answers occur near the threshold; the answer is the oracle's but for rounding at
+// the band's edge (skipped within 1e-9 of it).
+TEST(FitState, ACleanFitIsOneWhoseResidualsStayWithinAThousandthOfItsReach) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::size_t clean = 0, tested = 0;
@@ -219,7 +219,7 @@ TEST(FitState, TheCleanFlagOfMakeFitIsItsResidualsAgainstItsReach) {
     const double band = kCleanFitResidual * reach;
     if (std::abs(largest - band) < 1e-9 * reach) continue;
     const bool oracle = f.size() >= kCleanFitMinSize && largest <= band;
-    EXPECT_EQ(f.clean, oracle) << "trial " << trial << (straight ? " (line)" : " (arc)")
+    EXPECT_EQ(is_clean_fit(f, pts, 0), oracle) << "trial " << trial << (straight ? " (line)" : " (arc)")
                                << ": " << f.size() << " points, largest residual "
                                << largest / reach << " of the reach";
     ++tested;
@@ -237,8 +237,8 @@ TEST(FitState, TheCleanFlagOfMakeFitIsItsResidualsAgainstItsReach) {
       arc.push_back({std::cos(t), std::sin(t)});
       run.push_back({t, 2.0 * t});
     }
-    EXPECT_EQ(make_fit(arc, 2, by_distance(arc, 2)).clean, m >= kCleanFitMinSize) << m;
-    EXPECT_EQ(make_fit(run, 2, by_distance(run, 2)).clean, m >= kCleanFitMinSize) << m;
+    EXPECT_EQ(is_clean_fit(make_fit(arc, 2, by_distance(arc, 2)), arc, 2), m >= kCleanFitMinSize) << m;
+    EXPECT_EQ(is_clean_fit(make_fit(run, 2, by_distance(run, 2)), run, 2), m >= kCleanFitMinSize) << m;
   }
 }
 

@@ -67,7 +67,8 @@ void purge(ConnectState& st, std::uint32_t x, int s) {
     if (is_on_curve(st.state[y]) && !st.chain_marks.has(y, walked)) foreign.push_back(y);
   // A deviation from REF (docs/algorithm.md "Clean curves"): a fit that is not clean does not cut
   // a curve point whose fit is.
-  const bool spare = st.spare_clean_curves && st.clean_fixed_count > 0 && !st.fit[x].clean;
+  const bool spare = st.spare_clean_curves && st.clean_fixed_count > 0 && !foreign.empty() &&
+                     !is_clean_fit(st.fit[x], st.points, x);
   for (std::uint32_t y : foreign)
     if (is_on_curve(st.state[y]) && !(spare && st.clean_fixed[y]))
       unlink_all(st, y);  // an earlier cut may have freed it already
@@ -370,7 +371,7 @@ ConnectState::ConnectState(const NeighborIndex& idx, std::unique_ptr<VisitSchedu
 }
 
 void ConnectState::note_clean_fixed(std::uint32_t p) {
-  const std::uint8_t now = is_on_curve(state[p]) && fit[p].clean ? 1 : 0;
+  const std::uint8_t now = is_on_curve(state[p]) && is_clean_fit(fit[p], points, p) ? 1 : 0;
   // Allocated with the first clean fixed point: most noisy inputs never have one.
   if (clean_fixed.empty()) {
     if (!now) return;
@@ -571,7 +572,7 @@ void visit(ConnectState& st, std::uint32_t p) {
   // that is not clean if it holds a clean stretch of another curve (F6 would cut it); J keeps
   // the last fit.
   if (grew && st.spare_clean_curves && st.clean_fixed_count > 0 &&
-      st.state[p] == State::conforming && st.degree(p) > 0 && !st.fit[p].clean &&
+      st.state[p] == State::conforming && st.degree(p) > 0 && !is_clean_fit(st.fit[p], st.points, p) &&
       holds_foreign_clean_curve(st, p))
     st.set_state(p, State::nonconforming);
   // An outlier of its own fit (a deviation from REF, docs/algorithm.md "Outliers of their own

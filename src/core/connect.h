@@ -194,7 +194,7 @@ struct ConnectState {
   /// point whose fit is not, nor does a linked point take such a fit that would hold one off its
   /// chain (docs/algorithm.md "Clean curves").
   bool spare_clean_curves = true;
-  /// 1 where the sample is on a curve (is_on_curve()) with a clean fit (PointFit::clean), kept in
+  /// 1 where the sample is on a curve (is_on_curve()) with a clean fit (is_clean_fit()), kept in
   /// step by set_state() (a fixed point is not refitted), and how many there are: on noisy
   /// samples none, and the rule costs nothing (the bytes are allocated with the first one).
   std::vector<std::uint8_t> clean_fixed;

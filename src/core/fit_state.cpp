@@ -291,18 +291,8 @@ PointFit make_fit(std::span<const Point> points, std::uint32_t p,
     count0 += left;
     count1 += 1u - left;
   };
-  // PointFit::clean: every fitted point within `clean_band` of the fit (p's own residual is
-  // tested below; a NaN anywhere leaves the fit not clean).
-  const bool clean_test = n + 1 >= kCleanFitMinSize;
-  const double clean_band = clean_test ? kCleanFitResidual * distance(gathered[0], gathered[n]) : 0.0;
-  bool clean = false;
   if (c.is_line) {
     for (std::size_t j = 0; j < n; ++j) place(j, order_key(c, gathered[0], gathered[j + 1]));
-    if (clean_test) {
-      double largest = 0.0;
-      for (std::size_t j = 0; j <= n; ++j) largest = std::max(largest, std::abs(c.residual(gathered[j])));
-      clean = largest <= clean_band;
-    }
   } else {
     // The keys first, in a loop of arithmetic only, which the compiler vectorises (a division
     // per neighbour, 8 at a time with AVX-512); then the placing, which cannot be.
@@ -312,7 +302,6 @@ PointFit make_fit(std::span<const Point> points, std::uint32_t p,
     const double lo = band.lo, hi = band.hi;
     std::size_t within = 0;
     std::uint64_t nearest_bits = std::bit_cast<std::uint64_t>(nearest_to_centre);
-    std::uint64_t farthest_bits = 0;
     for (std::size_t j = 0; j < n; ++j) {
       // order_key(), written out to share q - c with the centre test.
       const double bx = gathered[j + 1].x - centre.x, by = gathered[j + 1].y - centre.y;
@@ -322,7 +311,6 @@ PointFit make_fit(std::span<const Point> points, std::uint32_t p,
       // The minimum of b2 >= 0 (or NaN) as that of its bits, which are in the same order, so the
       // compiler can vectorise it (a NaN's bits are above every number's: skipped, as std::min).
       nearest_bits = std::min(nearest_bits, std::bit_cast<std::uint64_t>(b2));
-      farthest_bits = std::max(farthest_bits, std::bit_cast<std::uint64_t>(b2));  // PointFit::clean
       within += static_cast<std::size_t>((b2 > lo) & (b2 < hi));
       // u with the sign of cr (cr < 0: -u), by flipping its sign bit, not by a branch; at d = 0
       // cr is zero too, so the key is +0 as order_key() has it.
@@ -332,15 +320,8 @@ PointFit make_fit(std::span<const Point> points, std::uint32_t p,
     }
     within_band = within;
     nearest_to_centre = std::bit_cast<double>(nearest_bits);
-    if (clean_test) {
-      const double r = c.radius, outer = r + clean_band, inner = r - clean_band;
-      const double farthest = std::bit_cast<double>(farthest_bits);
-      clean = farthest <= outer * outer && (inner <= 0.0 || nearest_to_centre >= inner * inner) &&
-              std::abs(norm(pc) - r) <= clean_band;
-    }
     for (std::size_t j = 0; j < n; ++j) place(j, key_of[j]);
   }
-  fit.clean = clean;
   fit.side = SideLists({ids[0].data(), count0}, {ids[1].data(), count1});
   if (!fit.side[0].empty() && !fit.side[1].empty()) {
     const std::uint32_t t0 = fit.side[0][far0], t1 = fit.side[1][far1];
@@ -367,6 +348,28 @@ PointFit make_fit(std::span<const Point> points, std::uint32_t p,
     fit.ordered = false;
   }
   return fit;
+}
+
+bool is_clean_fit(const PointFit& fit, std::span<const Point> points, std::uint32_t p) {
+  if (!fit.exists() || fit.size() < kCleanFitMinSize || fit.last_neighbour == static_cast<std::uint32_t>(-1))
+    return false;
+  const CircleFit& c = fit.circle;
+  const double band = kCleanFitResidual * distance(points[p], points[fit.last_neighbour]);
+  // By squared distances to the centre, no square root per point; the first point off the band
+  // ends the test, so a noisy fit costs a point or two (a NaN fails every comparison).
+  const Point normal{c.direction.y, -c.direction.x};
+  const double outer = (c.radius + band) * (c.radius + band);
+  const double inner = band < c.radius ? (c.radius - band) * (c.radius - band) : -1.0;
+  auto within = [&](Point q) {
+    const Point d = q - c.center;
+    if (c.is_line) return std::abs(dot(normal, d)) <= band;
+    const double d2 = dot(d, d);
+    return d2 <= outer && d2 >= inner;
+  };
+  if (!within(points[p])) return false;
+  for (std::uint32_t q : fit.side.all())
+    if (!within(points[q])) return false;
+  return true;
 }
 
 void order_sides(PointFit& fit, std::span<const Point> points, std::uint32_t p) {

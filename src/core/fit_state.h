@@ -86,10 +86,6 @@ struct PointFit {
   /// The side lists are in outward order. A non-conforming fit made with SideOrder::if_conforming
   /// has them in kNN order (same members) until order_sides(): most such fits are rejected at once.
   bool ordered = true;
-  /// The fit holds kCleanFitMinSize points or more and none (p included) lies farther from its
-  /// circle or line than kCleanFitResidual times its reach (the distance from p to its farthest
-  /// fitted neighbour): a noise-free stretch of curve (Options::spare_clean_curves).
-  bool clean = false;
   /// The farthest fitted neighbour (the last of the K(p) prefix the fit was made of), or
   /// UINT32_MAX: side_in() compares distances with it, and reading it here spares a visit the
   /// load of K(p)'s list (in the padding: the struct does not grow).
@@ -105,13 +101,19 @@ struct PointFit {
   [[nodiscard]] bool exists() const { return circle.valid; }
 };
 
-/// PointFit::clean: the smallest fit that can be clean (three points always lie on a circle), and
+/// is_clean_fit(): the smallest fit that can be clean (three points always lie on a circle), and
 /// the largest residual, as a share of the fit's reach, that a clean fit may have. Noise-free
 /// samples of lines and circles fit to rounding, of Bézier drawings mostly to 1e-6 .. 1e-3; the
 /// fits that F6 meets on the paper's noisy files lie above 1e-2 (docs/algorithm.md "Clean
 /// curves").
 inline constexpr std::size_t kCleanFitMinSize = 6;
 inline constexpr double kCleanFitResidual = 1e-3;
+
+/// \brief Whether p's fit is clean (Options::spare_clean_curves): it holds kCleanFitMinSize points
+/// or more and none (p included) lies farther from its circle or line than kCleanFitResidual
+/// times its reach (the distance from p to its farthest fitted neighbour, fit.last_neighbour): a
+/// noise-free stretch of curve. Stops at the first point off the band.
+bool is_clean_fit(const PointFit& fit, std::span<const Point> points, std::uint32_t p);
 
 /// The smallest fit (1 + |L0| + |L1|) on which make_fit() tests whether p is an outlier of it:
 /// on smaller ones the median residual says little (and the paper's data then changes: from 16
