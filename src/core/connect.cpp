@@ -569,10 +569,12 @@ void visit(ConnectState& st, std::uint32_t p) {
   }
   st.counters.operations += st.fit[p].size();
   // A deviation from REF (docs/algorithm.md "Clean curves"): a linked point does not take a fit
-  // that is not clean if it holds a clean stretch of another curve (F6 would cut it); J keeps
-  // the last fit.
+  // of kCleanFitMinSize points or more that is not clean if it holds a clean stretch of another
+  // curve (F6 would cut it); J keeps the last fit. (Smaller fits are not tested: most visits of
+  // noise-free inputs make them, and the test would fetch a byte per fitted point.)
   if (grew && st.spare_clean_curves && st.clean_fixed_count > 0 &&
-      st.state[p] == State::conforming && st.degree(p) > 0 && !is_clean_fit(st.fit[p], st.points, p) &&
+      st.state[p] == State::conforming && st.degree(p) > 0 &&
+      st.fit[p].size() >= kCleanFitMinSize && !is_clean_fit(st.fit[p], st.points, p) &&
       holds_foreign_clean_curve(st, p))
     st.set_state(p, State::nonconforming);
   // An outlier of its own fit (a deviation from REF, docs/algorithm.md "Outliers of their own
