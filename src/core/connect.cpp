@@ -422,7 +422,9 @@ void ConnectState::set_state(std::uint32_t p, State s) {
   // Linked points' lists are walked in order by their partners' rules (F5, F6, blending); a
   // NONCONFORMING fit is left unordered until then (make_fit, SideOrder::if_conforming).
   if (s == State::curve || s == State::terminus || s == State::corner) order_sides(fit[p], points, p);
-  note_clean_fixed(p);
+  // Only a point becoming fixed, or a clean fixed one leaving, changes clean_fixed.
+  if (spare_clean_curves && (is_on_curve(s) || (!clean_fixed.empty() && clean_fixed[p])))
+    note_clean_fixed(p);
   changed = true;
   if (was && !is_pending(s)) pending->erase(p);
   if (!was && is_pending(s)) pending->insert(p);
