@@ -390,7 +390,7 @@ TEST(FitConnect, AnOpenArcBesideANoisyClosedCurveIsNotJoinedIntoIt) {
 // junction grows its fit over the other branch, conforms and cuts it, new ends form, and the
 // curve is eaten from its ends; sparing clean curves keeps the branches. Measured (600, 1,000
 // and 1,800 samples, seeds 1-3): 24 of the 27 branches at least half on curves (REF's rule: 8),
-// in 15,020 passes against 47,061.
+// in 14,721 passes against 47,061.
 TEST(FitConnect, NoiseFreeTJunctionsKeepTheirBranches) {
   Options ref;
   ref.spare_clean_curves = false;

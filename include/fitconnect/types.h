@@ -91,7 +91,7 @@ struct Options {
   /// clean if that fit would hold such a clean curve point off its own chain (docs/algorithm.md
   /// "Clean curves"). REF lets the noisier fit win, which on noise-free drawings with junctions
   /// eats the curves from their ends (a T of 1,800 samples keeps 266 of them; with this rule
-  /// 1,369). Noisy samples have no clean fits of that size: no shared data file changes.
+  /// 1,371). Noisy samples have no clean fits of that size: no shared data file changes.
   /// false: REF's rule (for comparison).
   bool spare_clean_curves = true;
   /// Called now and then with the fraction of samples settled (0..1), from the calling thread;
