@@ -333,7 +333,7 @@ Action add_reconstruct_command(CLI::App& app) {
                "and let a linked point take such a fit. For comparisons with REF; the same result "
                "on the paper's data (noisy samples have no clean fits), but noise-free drawings "
                "with junctions are eaten from their ends (a T of 1,800 samples keeps 266 of them "
-               "instead of 1,371).");
+               "instead of 1,649).");
   sub->add_option("--schedule", args->schedule,
                   "Visit order of the FitConnect loop: tiled (the default: REF's passes, made "
                   "tile by tile over spatial tiles of up to 8,192 points; the same result as "

@@ -176,7 +176,7 @@ def reconstruct(
             does, and let a linked point take such a fit. For comparisons with REF: the same
             result on the paper's data (noisy samples have no clean fits); noise-free drawings
             with junctions are eaten from their ends (a T of 1,800 samples keeps 266 of them
-            instead of 1,371).
+            instead of 1,649).
         schedule: the visit order of the FitConnect loop. ``"tiled"`` (the default) makes REF's
             passes tile by tile over spatial tiles of up to 8,192 points: the same result as
             ``"reference"`` on inputs of up to 8,192 points; on larger ones the tiles are first

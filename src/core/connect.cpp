@@ -66,12 +66,16 @@ void purge(ConnectState& st, std::uint32_t x, int s) {
   for (std::uint32_t y : list)
     if (is_on_curve(st.state[y]) && !st.chain_marks.has(y, walked)) foreign.push_back(y);
   // A deviation from REF (docs/algorithm.md "Clean curves"): a fit that is not clean does not cut
-  // a curve point whose fit is.
-  const bool spare = st.spare_clean_curves && st.clean_fixed_count > 0 && !foreign.empty() &&
-                     !is_clean_fit(st.fit[x], st.points, x);
+  // a curve point whose fit is. The link loses instead: x gives up its partner on side s, which
+  // leaves x consistent (Condition 4 asks nothing of a side without a partner).
+  if (st.spare_clean_curves && st.clean_fixed_count > 0 && !foreign.empty() &&
+      std::any_of(foreign.begin(), foreign.end(), [&](std::uint32_t y) { return st.clean_fixed[y] != 0; }) &&
+      !is_clean_fit(st.fit[x], st.points, x)) {
+    unlink_one(st, x, s);
+    return;
+  }
   for (std::uint32_t y : foreign)
-    if (is_on_curve(st.state[y]) && !(spare && st.clean_fixed[y]))
-      unlink_all(st, y);  // an earlier cut may have freed it already
+    if (is_on_curve(st.state[y])) unlink_all(st, y);  // an earlier cut may have freed it already
 }
 
 /// Options::spare_clean_curves, for a linked p whose new conforming fit is not clean: true when
