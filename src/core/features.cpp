@@ -59,34 +59,6 @@ bool terminus_by_inconsistency(ConnectState& st, std::uint32_t p, std::uint32_t 
   return true;
 }
 
-namespace {
-
-/// Whether `enough` or more fitted points of `fit` (p included) lie farther than `t` from its
-/// circle or line, by squared distances (no square root per point; the test runs on many refits
-/// of open ends), stopping at the `enough`-th.
-bool residuals_above(const PointFit& fit, std::span<const Point> points, std::uint32_t p, double t,
-                     std::size_t enough) {
-  const CircleFit& c = fit.circle;
-  const Point n{c.direction.y, -c.direction.x};
-  // A circle: |q - c| - r > t or < -t, i.e. |q - c|^2 outside [(r - t)^2, (r + t)^2] (the inner
-  // bound only when t < r).
-  const double outer = (c.radius + t) * (c.radius + t);
-  const double inner = t < c.radius ? (c.radius - t) * (c.radius - t) : -1.0;
-  const auto off = [&](Point q) {
-    const Point d = q - c.center;
-    if (c.is_line) return std::abs(dot(n, d)) > t;
-    const double d2 = dot(d, d);
-    return d2 > outer || d2 < inner;
-  };
-  std::size_t count = off(points[p]) ? 1 : 0;
-  for (std::uint32_t q : fit.side.all()) {
-    if (count >= enough) break;
-    if (off(points[q])) ++count;
-  }
-  return count >= enough;
-}
-
-}  // namespace
 
 bool much_noisier_fit(std::span<const Point> points, std::uint32_t p, const PointFit& before,
                       const PointFit& after) {

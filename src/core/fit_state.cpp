@@ -350,26 +350,35 @@ PointFit make_fit(std::span<const Point> points, std::uint32_t p,
   return fit;
 }
 
+bool residuals_above(const PointFit& fit, std::span<const Point> points, std::uint32_t p, double t,
+                     std::size_t enough) {
+  const CircleFit& c = fit.circle;
+  const Point n{c.direction.y, -c.direction.x};
+  // A circle: |q - c| - r > t or < -t, i.e. |q - c|^2 outside [(r - t)^2, (r + t)^2] (the inner
+  // bound only when t < r).
+  const double outer = (c.radius + t) * (c.radius + t);
+  const double inner = t < c.radius ? (c.radius - t) * (c.radius - t) : -1.0;
+  const auto off = [&](Point q) {
+    const Point d = q - c.center;
+    if (c.is_line) return std::abs(dot(n, d)) > t;
+    const double d2 = dot(d, d);
+    return d2 > outer || d2 < inner;
+  };
+  std::size_t count = off(points[p]) ? 1 : 0;
+  for (std::uint32_t q : fit.side.all()) {
+    if (count >= enough) break;
+    if (off(points[q])) ++count;
+  }
+  return count >= enough;
+}
+
 bool is_clean_fit(const PointFit& fit, std::span<const Point> points, std::uint32_t p) {
   if (!fit.exists() || fit.size() < kCleanFitMinSize || fit.last_neighbour == static_cast<std::uint32_t>(-1))
     return false;
-  const CircleFit& c = fit.circle;
+  // Clean when not one fitted point lies off the band (the test stops at the first that does, so
+  // a noisy fit costs a point or two).
   const double band = kCleanFitResidual * distance(points[p], points[fit.last_neighbour]);
-  // By squared distances to the centre, no square root per point; the first point off the band
-  // ends the test, so a noisy fit costs a point or two (a NaN fails every comparison).
-  const Point normal{c.direction.y, -c.direction.x};
-  const double outer = (c.radius + band) * (c.radius + band);
-  const double inner = band < c.radius ? (c.radius - band) * (c.radius - band) : -1.0;
-  auto within = [&](Point q) {
-    const Point d = q - c.center;
-    if (c.is_line) return std::abs(dot(normal, d)) <= band;
-    const double d2 = dot(d, d);
-    return d2 <= outer && d2 >= inner;
-  };
-  if (!within(points[p])) return false;
-  for (std::uint32_t q : fit.side.all())
-    if (!within(points[q])) return false;
-  return true;
+  return !residuals_above(fit, points, p, band, 1);
 }
 
 void order_sides(PointFit& fit, std::span<const Point> points, std::uint32_t p) {

@@ -109,6 +109,12 @@ struct PointFit {
 inline constexpr std::size_t kCleanFitMinSize = 6;
 inline constexpr double kCleanFitResidual = 1e-3;
 
+/// \brief Whether `enough` or more fitted points of `fit` (p included) lie farther than `t` from its
+/// circle or line, by squared distances (no square root per point; the test runs on many refits
+/// of open ends), stopping at the `enough`-th.
+bool residuals_above(const PointFit& fit, std::span<const Point> points, std::uint32_t p, double t,
+                     std::size_t enough);
+
 /// \brief Whether p's fit is clean (Options::spare_clean_curves): it holds kCleanFitMinSize points
 /// or more and none (p included) lies farther from its circle or line than kCleanFitResidual
 /// times its reach (the distance from p to its farthest fitted neighbour, fit.last_neighbour): a
