@@ -390,11 +390,34 @@ TEST(FitConnect, AnOpenArcBesideANoisyClosedCurveIsNotJoinedIntoIt) {
 // junction grows its fit over the other branch, conforms and cuts it, new ends form, and the
 // curve is eaten from its ends; sparing clean curves keeps the branches. Measured (600, 1,000
 // and 1,800 samples, seeds 1-3): all 27 branches at least half on curves (REF's rule: 8).
+// Also, no edge across the T: before the corner rule for clean curves, a bar's far end, whose
+// neighbourhood had grown over most of the T, became a sharp corner linked to the foot of the
+// stem by an edge as long as a branch. No edge may be much longer than the largest gap between
+// samples along the T.
 TEST(FitConnect, NoiseFreeTJunctionsKeepTheirBranches) {
   Options ref;
   ref.spare_clean_curves = false;
   int kept_branches = 0, kept_branches_ref = 0;
   std::uint64_t passes = 0, passes_ref = 0;
+  std::size_t long_edges = 0, long_edges_ref = 0;
+  auto count_long = [](const std::vector<Point>& pts, const Result& r) {
+    std::vector<double> bar{-1.0, 1.0}, stem{0.0, 1.0};
+    for (const Point q : pts) (q.y == 0.0 ? bar : stem).push_back(q.y == 0.0 ? q.x : q.y);
+    std::sort(bar.begin(), bar.end());
+    std::sort(stem.begin(), stem.end());
+    double gap = 0.0;
+    for (const auto* line : {&bar, &stem})
+      for (std::size_t i = 0; i + 1 < line->size(); ++i) gap = std::max(gap, (*line)[i + 1] - (*line)[i]);
+    std::size_t count = 0;
+    for (const Curve& c : r.curves) {
+      const std::size_t m = c.closed ? c.indices.size() : c.indices.size() - 1;
+      for (std::size_t i = 0; i < m; ++i) {
+        const Point a = pts[c.indices[i]], b = pts[c.indices[(i + 1) % c.indices.size()]];
+        count += std::hypot(a.x - b.x, a.y - b.y) > 4.0 * gap ? 1 : 0;
+      }
+    }
+    return count;
+  };
   auto branches_kept = [](const std::vector<Point>& pts, const Result& r) {
     std::vector<char> on(pts.size(), 0);
     for (const Curve& c : r.curves)
@@ -423,8 +446,11 @@ TEST(FitConnect, NoiseFreeTJunctionsKeepTheirBranches) {
       kept_branches_ref += branches_kept(pts, r_ref);
       passes += r.stats.passes;
       passes_ref += r_ref.stats.passes;
+      long_edges += count_long(pts, r);
+      long_edges_ref += count_long(pts, r_ref);
     }
   }
+  EXPECT_EQ(long_edges, 0u) << long_edges_ref << " with REF's rules";
   EXPECT_GE(kept_branches, 24) << kept_branches_ref << " with REF's purges (passes " << passes
                                 << " against " << passes_ref << ")";
   EXPECT_LE(kept_branches_ref, 14) << kept_branches << " sparing clean curves";

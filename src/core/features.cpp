@@ -319,6 +319,19 @@ bool try_sharp_corner(ConnectState& st, std::uint32_t p) {
   const double phi = std::abs(std::atan2(cross(e1, e2), dot(e1, e2))) * 180.0 / std::numbers::pi;
   if (phi > 60.0) return false;
 
+  // 3'. Beside a clean curve, no corner edge much longer than its run's edges (a deviation from
+  // REF, docs/algorithm.md "Clean curves"). Noisy samples have no clean points: nothing changes.
+  if (st.spare_clean_curves && st.clean_fixed_count > 0 &&
+      std::any_of(d.begin(), d.end(), [&](std::uint32_t q) { return st.clean_fixed[q] != 0; })) {
+    for (const Run& run : open_runs) {
+      const auto& r = run.points;
+      double longest = distance(pts[r.back()], pts[run.exit]);
+      for (std::size_t i = 0; i + 1 < r.size(); ++i)
+        longest = std::max(longest, distance(pts[r[i]], pts[r[i + 1]]));
+      if (distance(pts[p], pts[r.front()]) > kCornerEdgeMaxRatio * longest) return false;
+    }
+  }
+
   // 4. Crossing test: the new edges p-f_R must not cross existing edges near p.
   auto linkable = [&](std::uint32_t x) {
     const State s = st.state[x];

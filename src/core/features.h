@@ -54,7 +54,15 @@ bool unblock_open_end(ConnectState& st, std::uint32_t p);
 
 /// §6.2: a NONCONFORMING p between exactly two open curve runs meeting at <= 60 degrees, with
 /// no crossing, becomes a CORNER linked to both runs. Returns true if it did.
+/// A deviation from REF (Options::spare_clean_curves, docs/algorithm.md "Clean curves"): where
+/// p's neighbourhood holds a clean curve point, no new corner edge may be longer than
+/// kCornerEdgeMaxRatio times the longest edge of its run in the neighbourhood (its exit edge
+/// included).
 bool try_sharp_corner(ConnectState& st, std::uint32_t p);
+/// Beside noise-free curves a corner's edges are about as long as its runs' own: an edge far
+/// longer joins the far end of a branch to another branch across the neighbourhood disc (at a
+/// T-junction, a bar's end to the foot of the stem), not two runs that meet at p.
+inline constexpr double kCornerEdgeMaxRatio = 3.0;
 
 /// Closed-segment intersection (touching counts; parallel segments only if collinear and
 /// overlapping — the fix of REF's test, ALGORITHM.md §6.2 step 4).
