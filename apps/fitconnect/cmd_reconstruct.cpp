@@ -330,10 +330,11 @@ Action add_reconstruct_command(CLI::App& app) {
   sub->add_flag("--ref-purges", args->ref_purges,
                "Let a fit that is not clean cut a clean stretch of curve (a fit of 6 points or more "
                "that none leaves by more than 1/1000 of its reach), as the authors' program does, "
-               "and let a linked point take such a fit. For comparisons with REF; the same result "
-               "on the paper's data (noisy samples have no clean fits), but noise-free drawings "
-               "with junctions are eaten from their ends (a T of 1,800 samples keeps 266 of them "
-               "instead of 1,649).");
+               "let a linked point take such a fit, and let a sharp corner beside such a stretch "
+               "link to a run far away. For comparisons with REF; the same result on the paper's "
+               "data (noisy samples have no clean fits), but noise-free drawings with junctions "
+               "are eaten from their ends (a T of 1,800 samples keeps 266 of them instead of "
+               "1,627).");
   sub->add_option("--schedule", args->schedule,
                   "Visit order of the FitConnect loop: tiled (the default: REF's passes, made "
                   "tile by tile over spatial tiles of up to 8,192 points; the same result as "

@@ -87,11 +87,13 @@ struct Options {
   bool reject_noisier_end_fits = true;
   /// Spare clean curves from fits that are not clean: where rule F6 would cut a curve point whose
   /// own fit is clean (6 points or more, none farther from it than 1e-3 of its reach) for a
-  /// purging point whose fit is not, the purging point gives up that link instead, and a linked
+  /// purging point whose fit is not, the purging point gives up that link instead; a linked
   /// point does not take a fit that is not clean if that fit would hold such a clean curve point
-  /// off its own chain (docs/algorithm.md "Clean curves"). REF lets the noisier fit win, which on noise-free drawings with junctions
-  /// eats the curves from their ends (a T of 1,800 samples keeps 266 of them; with this rule
-  /// 1,649). Noisy samples have no clean fits of that size: no shared data file changes.
+  /// off its own chain; and a sharp corner beside such a point may not have an edge more than 3
+  /// times as long as its run's own (docs/algorithm.md "Clean curves"). REF lets the noisier fit
+  /// win, which on noise-free drawings with junctions eats the curves from their ends (a T of
+  /// 1,800 samples keeps 266 of them; with these rules 1,627, in open curves). Noisy samples
+  /// have no clean fits of that size: no shared data file changes.
   /// false: REF's rule (for comparison).
   bool spare_clean_curves = true;
   /// Called now and then with the fraction of samples settled (0..1), from the calling thread;

@@ -173,10 +173,11 @@ def reconstruct(
             bot.txt changes (43 vertices instead of 60; REF 62).
         ref_purges: let a fit that is not clean cut a clean stretch of curve (a fit of 6 points
             or more that none leaves by more than 1/1000 of its reach), as the authors' program
-            does, and let a linked point take such a fit. For comparisons with REF: the same
-            result on the paper's data (noisy samples have no clean fits); noise-free drawings
-            with junctions are eaten from their ends (a T of 1,800 samples keeps 266 of them
-            instead of 1,649).
+            does, let a linked point take such a fit, and let a sharp corner beside such a
+            stretch link to a run far away. For comparisons with REF: the same result on the
+            paper's data (noisy samples have no clean fits); noise-free drawings with junctions
+            are eaten from their ends (a T of 1,800 samples keeps 266 of them instead of
+            1,627).
         schedule: the visit order of the FitConnect loop. ``"tiled"`` (the default) makes REF's
             passes tile by tile over spatial tiles of up to 8,192 points: the same result as
             ``"reference"`` on inputs of up to 8,192 points; on larger ones the tiles are first
