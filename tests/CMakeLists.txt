@@ -160,19 +160,21 @@ if(TARGET fitconnect_cli)
   fitconnect_cli_test(cli_pass_limit
     ARGS reconstruct|${D}/noisy_circle.xy|--max-passes|1
     STDOUT "note: stopped at the pass limit \\(1 pass, --max-passes\\): the result is partial; raise --max-passes\n")
-  # A cap of 10,000 passes or more is met by noise-free T-junctions under REF's purges: the note
-  # says so, and names the method that keeps them whole (this T needs 14,685 passes).
+  # A cap of 10,000 passes or more is met by noise-free T-junctions under REF's growth of open
+  # ends: the note says so, and names the method that keeps them whole (this T needs 18,790).
   fitconnect_cli_test(cli_pass_limit_t_junction
-    ARGS reconstruct|${D}/t_junction.xy|--ref-purges|--max-passes|10000
+    ARGS reconstruct|${D}/t_junction.xy|--ref-open-ends|--max-passes|10000
     STDOUT "note: stopped at the pass limit \\(10000 passes, --max-passes\\): the result is partial; raise --max-passes\\. So many passes are needed by noise-free drawings with T-junctions or crossings \\(README, Known limitations; --method hnn-crust keeps those whole\\)")
   # Clean curves are spared from fits that are not clean (Options::spare_clean_curves): on the
-  # noise-free T most samples stay on curves; REF's purges (--ref-purges) eat it from its ends.
+  # noise-free T most samples stay on curves; REF's purges eat it from its ends where its ends
+  # grow as REF's do (--ref-open-ends: clean ends are bounded otherwise, and stop short of the
+  # junction).
   fitconnect_cli_test(cli_spare_clean_curves
     ARGS reconstruct|${D}/t_junction.xy|-o|${D}/t_spared.json
     CHECK "check-kept|${D}/t_spared.json|1300|1800")
   fitconnect_cli_test(cli_ref_purges
-    ARGS reconstruct|${D}/t_junction.xy|--ref-purges|-o|${D}/t_ref_purges.json
-    CHECK "check-kept|${D}/t_ref_purges.json|0|600")
+    ARGS reconstruct|${D}/t_junction.xy|--ref-purges|--ref-open-ends|-o|${D}/t_ref_purges.json
+    CHECK "check-kept|${D}/t_ref_purges.json|0|900")
   # REF's growth rule: accepted, and the same curves on a small input (no end reaches 1,024).
   fitconnect_cli_test(cli_ref_open_ends
     ARGS reconstruct|${D}/noisy_circle.xy|--ref-open-ends

@@ -395,8 +395,9 @@ TEST(FitConnect, AnOpenArcBesideANoisyClosedCurveIsNotJoinedIntoIt) {
 // stem by an edge as long as a branch. No edge may be much longer than the largest gap between
 // samples along the T.
 TEST(FitConnect, NoiseFreeTJunctionsKeepTheirBranches) {
-  Options ref;
+  Options ref;  // REF's purges and REF's growth of open ends (clean ends are bounded otherwise)
   ref.spare_clean_curves = false;
+  ref.bound_open_ends = false;
   int kept_branches = 0, kept_branches_ref = 0;
   std::uint64_t passes = 0, passes_ref = 0;
   std::size_t long_edges = 0, long_edges_ref = 0;
@@ -454,6 +455,27 @@ TEST(FitConnect, NoiseFreeTJunctionsKeepTheirBranches) {
   EXPECT_GE(kept_branches, 24) << kept_branches_ref << " with REF's purges (passes " << passes
                                 << " against " << passes_ref << ")";
   EXPECT_LE(kept_branches_ref, 14) << kept_branches << " sparing clean curves";
+}
+
+// The ends of a noise-free open curve have clean fits: they settle once their neighbourhood is 8
+// times their neighbours' fits (plus 32), as unlinked points do, not at the 1,024 neighbours
+// that noisy ends may need to close gaps, one neighbour a pass (648 passes for this arc before).
+TEST(FitConnect, NoiseFreeOpenEndsSettleAtTheirFeatureBound) {
+  const std::size_t n = 3000;
+  const Result r = run(shuffled(arc(n, 1.0, 0.0, 1.5 * std::numbers::pi), 5));
+  ASSERT_EQ(check_manifold(r, n), "");
+  ASSERT_EQ(r.curves.size(), 1u);
+  EXPECT_FALSE(r.curves[0].closed);
+  EXPECT_EQ(r.curves[0].indices.size(), n);
+  EXPECT_EQ(r.samples[r.curves[0].indices.front()].kind, SampleClass::terminus);
+  EXPECT_EQ(r.samples[r.curves[0].indices.back()].kind, SampleClass::terminus);
+  EXPECT_LT(r.stats.passes, 200u);
+  // A noisy end is not clean and may grow to the floor.
+  auto noisy = arc(n, 1.0, 0.0, 1.5 * std::numbers::pi);
+  add_noise(noisy, 0.002, 9);
+  const Result rn = run(shuffled(noisy, 5));
+  ASSERT_EQ(check_manifold(rn, n), "");
+  EXPECT_GT(rn.stats.passes, 600u);
 }
 
 TEST(FitConnect, OpenQuarterArcStaysOpenWithBothEndsFound) {

@@ -124,7 +124,8 @@ def test_readme_gives_reconstructs_signature():
 def test_ref_purges_reaches_the_core_and_is_checked():
     # A noise-free T (a bar and a stem meeting its middle, splitmix64 positions as in
     # tests/shapes.h): sparing clean curves keeps most samples on curves; REF's purges
-    # (ref_purges=True) eat the T from its ends.
+    # (ref_purges=True) eat the T from its ends where the ends grow as REF's do
+    # (ref_open_ends=True; clean ends are bounded otherwise and stop short of the junction).
     mask = (1 << 64) - 1
     state = 1
 
@@ -144,7 +145,8 @@ def test_ref_purges_reaches_the_core_and_is_checked():
         rows.append((0.0, next01()) if i % 3 == 2 else (2.0 * next01() - 1.0, 0.0))
     points = np.array(rows)
     kept = sum(len(c.indices) for c in fitconnect.reconstruct(points).curves)
-    kept_ref = sum(len(c.indices) for c in fitconnect.reconstruct(points, ref_purges=True).curves)
-    assert kept >= 1300 and kept_ref <= 600, (kept, kept_ref)
+    ref = fitconnect.reconstruct(points, ref_purges=True, ref_open_ends=True)
+    kept_ref = sum(len(c.indices) for c in ref.curves)
+    assert kept >= 1300 and kept_ref <= 900, (kept, kept_ref)
     with pytest.raises(TypeError, match="ref_purges must be a bool"):
         fitconnect.reconstruct(points, ref_purges=1)

@@ -309,12 +309,19 @@ def test_ref_open_ends_reaches_the_core():
 
 
 def test_ref_open_ends_is_the_same_on_small_inputs_and_type_checked():
-    # The bound on open ends starts at 1,024 neighbours: a 300-point arc never reaches it, so
-    # REF's rule gives the same curves (the open arc's ends grow to the whole input either way).
+    # The bound on noisy open ends starts at 1,024 neighbours: a 300-point arc never reaches it,
+    # so REF's rule gives the same curves (its ends grow to the whole input either way). The
+    # ends of the noise-free arc are clean and stop at 8 times their neighbours' fits plus 32,
+    # with the same curves in fewer passes.
     t = np.linspace(0.0, 2.0, 300)
     points = np.column_stack([np.cos(t), np.sin(t)])
     ours = fitconnect.reconstruct(points)
     ref = fitconnect.reconstruct(points, ref_open_ends=True)
+    assert [c.indices.tolist() for c in ref.curves] == [c.indices.tolist() for c in ours.curves]
+    assert ours.stats["passes"] < ref.stats["passes"]
+    noisy = points + np.random.default_rng(3).uniform(-0.002, 0.002, points.shape)
+    ours = fitconnect.reconstruct(noisy)
+    ref = fitconnect.reconstruct(noisy, ref_open_ends=True)
     assert [c.indices.tolist() for c in ref.curves] == [c.indices.tolist() for c in ours.curves]
     assert ref.stats["passes"] == ours.stats["passes"]
     with pytest.raises(TypeError, match="ref_open_ends must be a bool"):

@@ -243,6 +243,10 @@ bool bypassed_by_curve(const ConnectState& st, std::uint32_t p) {
 /// purges inconsistent pieces (F6), which is how REF closes gaps in noisy curves, and on the
 /// paper's data such ends grow to 445 neighbours (fish; unlinked points to 578, bot) and still end
 /// on the curve. A bounded end first tries to clear what blocks it (unblock_open_end(), features.h).
+/// A linked end whose fit is clean (is_clean_fit(): the end of a noise-free curve, where no noise
+/// gap waits to be closed) is bounded as an unlinked point is: REF grows it one neighbour a pass
+/// until it holds the whole input, and at T-junctions one end after another does (docs/algorithm.md
+/// "Clean open ends").
 constexpr std::size_t kGrowthFactor = 8;
 constexpr std::size_t kGrowthSlack = 32;
 constexpr std::size_t kOwnFitGrowthFactor = 32;
@@ -264,10 +268,16 @@ bool locally_exhausted(ConnectState& st, std::uint32_t p) {
     st.woken_by.erase(p);
     return true;
   }
+  bool clean_end = false;
   if (links > 0) {
     if (!st.bound_open_ends || sp != State::conforming || links != 1) return false;
-    if (st.knn[p].size() < kOpenEndGrowthFloor) return false;  // the cheap test first
+    // The cheap test first; a clean fit stops at its first point off the band (one or two on
+    // noisy samples).
+    clean_end = st.knn[p].size() >= kGrowthFactor + kGrowthSlack && st.fit[p].exists() &&
+                is_clean_fit(st.fit[p], st.points, p);
+    if (!clean_end && st.knn[p].size() < kOpenEndGrowthFloor) return false;
   }
+  const bool bounded_by_features = links == 0 || clean_end;
   // A terminus woken by a blocked open end grows until that end is in its K.
   if (!st.woken_by.empty()) {
     if (const auto it = st.woken_by.find(p); it != st.woken_by.end()) {
@@ -281,7 +291,7 @@ bool locally_exhausted(ConnectState& st, std::uint32_t p) {
   // kGrowthSlack (below, with feature >= 1): short of the smallest such bound, or of the bound
   // the largest fit seen so far sets, the answer is no, whatever the other neighbours hold.
   const std::size_t grown = st.knn[p].size();
-  if (links == 0 && grown < kGrowthFactor + kGrowthSlack) return false;
+  if (bounded_by_features && grown < kGrowthFactor + kGrowthSlack) return false;
   std::size_t feature = 0;
   bool blocked = false;
   for (std::uint32_t q : f.side.all()) {
@@ -300,7 +310,7 @@ bool locally_exhausted(ConnectState& st, std::uint32_t p) {
     // the curve: it would let p grow eight times as far.
     const std::size_t size = st.fit[q].size();
     feature = std::max(feature, size < kOpenEndGrowthFloor || !st.bound_open_ends ? size : 1);
-    if (links == 0 && kGrowthFactor * feature + kGrowthSlack > grown) return false;
+    if (bounded_by_features && kGrowthFactor * feature + kGrowthSlack > grown) return false;
   }
   // A point whose larger fits keep failing while K(p) grows (J keeps its last conforming fit),
   // among removed and pending points only: that fit is the only feature it has. Its own fit is
@@ -314,9 +324,9 @@ bool locally_exhausted(ConnectState& st, std::uint32_t p) {
   }
   // Among removed points only there is no feature to measure against: keep growing.
   if (feature == 0) return false;
-  // A linked end: the floor alone, checked above (its neighbours' fits are often other ends that
-  // grew, so 8 x feature would let it run on to several thousand).
-  if (links > 0) return !blocked;
+  // A linked end that is not clean: the floor alone, checked above (its neighbours' fits are
+  // often other ends that grew, so 8 x feature would let it run on to several thousand).
+  if (!bounded_by_features) return !blocked;
   const std::size_t bound = (own_fit ? kOwnFitGrowthFactor : kGrowthFactor) * feature + kGrowthSlack;
   const bool at_bound =
       st.knn[p].size() >= (st.bound_open_ends ? std::min(bound, kOpenEndGrowthFloor) : bound);
