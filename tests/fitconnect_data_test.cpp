@@ -13,6 +13,7 @@
 
 #include "fitconnect/fitconnect.h"
 #include "fitconnect/io.h"
+#include "fitconnect/sample.h"
 #include "core/connect.h"
 #include "manifold_check.h"
 #include "moved_copies.h"
@@ -373,6 +374,28 @@ TEST(SharedData, NoisierEndFitsChangeOnlyBotTowardsREFsCount) {
   }
   EXPECT_GE(files, 25u);
   EXPECT_EQ(changed, (std::set<std::string>{"bot.txt"}));
+}
+
+// Noise-free ε-samplings of the shared drawing f1 (junctions, close strokes): every run is a
+// valid manifold and settles in a few thousand passes. A clean end at its bound (8 times its
+// neighbours' fits + 32) once woke a clean terminus that its neighbourhood already held, which
+// settled again at once, and the two took turns until the pass cap (seed 5: 99,999 passes).
+TEST(SharedDrawings, NoiseFreeSamplingsOfF1SettleFarBelowThePassCap) {
+  REQUIRE_DATA(path, "svg/f1.svg");
+  ShapeSpec spec;
+  spec.kind = ShapeKind::svg;
+  spec.file = path;
+  const GroundTruth truth = make_shape(spec);
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    SampleOptions sampling;
+    sampling.eps = 0.3;
+    sampling.seed = seed;
+    const auto pts = sample_truth(truth, sampling).points;
+    const Result r = reconstruct(pts);
+    EXPECT_EQ(check_manifold(r, pts.size()), "") << "seed " << seed;
+    EXPECT_FALSE(r.stats.pass_cap_hit) << "seed " << seed;
+    EXPECT_LT(r.stats.passes, 10000u) << "seed " << seed;
+  }
 }
 
 }  // namespace
