@@ -309,10 +309,11 @@ Action add_reconstruct_command(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   sub->add_flag("--ref-open-ends", args->ref_open_ends,
                "Let open curve ends grow until their neighbourhood holds the whole input, as the "
-               "authors' program does, instead of stopping them at 1,024 neighbours and clearing "
-               "what blocks them (noise loops, termini out of reach), and let groups of outliers wait "
-               "for each other. For comparisons with REF; "
-               "the same result on the paper's data, much slower on large noisy inputs.");
+               "authors' program does, instead of stopping them at 1,024 neighbours (the ends of "
+               "noise-free curves at 8 times their neighbours' fits + 32) and clearing what blocks "
+               "them (noise loops, termini out of reach), and let groups of outliers wait for each "
+               "other. For comparisons with REF; the same result on the paper's data, much slower "
+               "on large noisy inputs and on noise-free open curves.");
   sub->add_flag("--ref-outliers", args->ref_outliers,
                "Keep a point that lies far outside its own fitted circle (more than 10 times "
                "farther than the median of its 31 or more fitted neighbours), as the authors' "
@@ -333,8 +334,8 @@ Action add_reconstruct_command(CLI::App& app) {
                "let a linked point take such a fit, and let a sharp corner beside such a stretch "
                "link to a run far away. For comparisons with REF; the same result on the paper's "
                "data (noisy samples have no clean fits), but noise-free drawings with junctions "
-               "are eaten from their ends (a T of 1,800 samples keeps 266 of them instead of "
-               "1,627).");
+               "are eaten from their ends where the ends grow far enough (with --ref-open-ends a "
+               "T of 1,800 samples keeps 706 of them instead of 1,645).");
   sub->add_option("--schedule", args->schedule,
                   "Visit order of the FitConnect loop: tiled (the default: REF's passes, made "
                   "tile by tile over spatial tiles of up to 8,192 points; the same result as "

@@ -62,7 +62,8 @@ struct Options {
   unsigned threads = 0;  ///< worker threads for the parallel stages; 0 = all the CPUs the process may use
   Schedule schedule = Schedule::tiled;  ///< visit order of the FitConnect loop
   /// Bound the growth of open curve ends at 1,024 neighbours and clear what blocks them (noise
-  /// loops, termini out of reach; docs/algorithm.md "Blocked open ends"), keep groups of
+  /// loops, termini out of reach; docs/algorithm.md "Blocked open ends"), bound clean ends (of
+  /// noise-free curves) at 8 times their neighbours' fits + 32 ("Clean open ends"), keep groups of
   /// outliers from waiting for each other, and stop unlinked pending points at 1,024 and every
   /// one at 2,048 ("Local exhaustion"). Never reached on the paper's data
   /// (Stats::largest_neighbourhood < 1,024 there); on large noisy inputs it turns REF's quadratic
@@ -91,9 +92,10 @@ struct Options {
   /// point does not take a fit that is not clean if that fit would hold such a clean curve point
   /// off its own chain; and a sharp corner beside such a point may not have an edge more than 3
   /// times as long as its run's own (docs/algorithm.md "Clean curves"). REF lets the noisier fit
-  /// win, which on noise-free drawings with junctions eats the curves from their ends (a T of
-  /// 1,800 samples keeps 266 of them; with these rules 1,627, in open curves). Noisy samples
-  /// have no clean fits of that size: no shared data file changes.
+  /// win, which on noise-free drawings with junctions eats the curves from their ends where the
+  /// ends grow far enough (with bound_open_ends = false a T of 1,800 samples keeps 706 of them;
+  /// with these rules 1,645). Noisy samples have no clean fits of that size: no shared data file
+  /// changes.
   /// false: REF's rule (for comparison).
   bool spare_clean_curves = true;
   /// Called now and then with the fraction of samples settled (0..1), from the calling thread;

@@ -156,9 +156,10 @@ def reconstruct(
             ``stats["pass_cap_hit"]`` then says so. The default is REF's cap; with
             ``ref_open_ends=True`` an open curve of n samples needs about n passes.
         ref_open_ends: let open curve ends grow until their neighbourhood holds the whole input,
-            as the authors' program does, instead of stopping them at 1,024 neighbours and
-            clearing what blocks them (noise loops, termini out of reach). For comparisons with
-            REF: the same result on the paper's data, much slower on large noisy inputs.
+            as the authors' program does, instead of stopping them at 1,024 neighbours (the ends
+            of noise-free curves at 8 times their neighbours' fits + 32) and clearing what blocks
+            them (noise loops, termini out of reach). For comparisons with REF: the same result
+            on the paper's data, much slower on large noisy inputs and on noise-free open curves.
         ref_outliers: keep a point that lies far outside its own fitted circle (more than 10
             times farther than the median of its 31 or more fitted neighbours), as the authors'
             program does, instead of removing it as an outlier: it may conform, link and cut the
@@ -176,8 +177,8 @@ def reconstruct(
             does, let a linked point take such a fit, and let a sharp corner beside such a
             stretch link to a run far away. For comparisons with REF: the same result on the
             paper's data (noisy samples have no clean fits); noise-free drawings with junctions
-            are eaten from their ends (a T of 1,800 samples keeps 266 of them instead of
-            1,627).
+            are eaten from their ends where the ends grow far enough (with ref_open_ends=True a
+            T of 1,800 samples keeps 706 of them instead of 1,645).
         schedule: the visit order of the FitConnect loop. ``"tiled"`` (the default) makes REF's
             passes tile by tile over spatial tiles of up to 8,192 points: the same result as
             ``"reference"`` on inputs of up to 8,192 points; on larger ones the tiles are first
