@@ -195,8 +195,8 @@ bool unblock_open_end(ConnectState& st, std::uint32_t p) {
     if (st.knn[t].size() >= kGrowthCap) continue;
     const bool reaches = holds_in_knn(st, t, p);
     // A terminus already holding p in K past the bound would be settled again at once, and so
-    // would a clean one (bounded by its neighbours' fits, connect.cpp "clean ends"): p would wake
-    // it again on its next visit, pass after pass.
+    // would a clean one (bounded by its neighbours' fits, docs/algorithm.md "Clean open ends"):
+    // p would wake it again on its next visit, pass after pass.
     if (reaches && (st.knn[t].size() >= kOpenEndGrowthFloor || is_clean_fit(st.fit[t], st.points, t)))
       continue;
     if (!reaches) st.woken_by[t] = p;
