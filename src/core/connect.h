@@ -191,9 +191,9 @@ struct ConnectState {
   /// last conforming fit (much_noisier_fit(), features.h) does not conform.
   bool reject_noisier_end_fits = true;
   /// Options::spare_clean_curves: where F6 would cut a curve point with a clean fit for a purging
-  /// point whose fit is not, the purging point gives up that link instead, and a linked point
-  /// does not take such a fit that would hold one off its chain, and a corner beside one keeps
-  /// its edges short (try_sharp_corner(); docs/algorithm.md "Clean curves").
+  /// point whose fit is not, the purging point gives up that link instead; a linked point does
+  /// not take such a fit if it would hold one off its chain; and a corner beside one keeps its
+  /// edges short (try_sharp_corner(); docs/algorithm.md "Clean curves").
   bool spare_clean_curves = true;
   /// 1 where the sample is on a curve (is_on_curve()) with a clean fit (is_clean_fit()), kept in
   /// step by set_state() (a fixed point is not refitted), and how many there are: on noisy
