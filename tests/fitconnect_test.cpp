@@ -459,7 +459,8 @@ TEST(FitConnect, NoiseFreeTJunctionsKeepTheirBranches) {
 
 // The ends of a noise-free open curve have clean fits: they settle once their neighbourhood is 8
 // times their neighbours' fits (plus 32), as unlinked points do, not at the 1,024 neighbours
-// that noisy ends may need to close gaps, one neighbour a pass (648 passes for this arc before).
+// that noisy ends may need to close gaps, one neighbour a pass (before: 647 passes, and the arc
+// closed across its missing quarter).
 TEST(FitConnect, NoiseFreeOpenEndsSettleAtTheirFeatureBound) {
   const std::size_t n = 3000;
   const Result r = run(shuffled(arc(n, 1.0, 0.0, 1.5 * std::numbers::pi), 5));
@@ -469,7 +470,7 @@ TEST(FitConnect, NoiseFreeOpenEndsSettleAtTheirFeatureBound) {
   EXPECT_EQ(r.curves[0].indices.size(), n);
   EXPECT_EQ(r.samples[r.curves[0].indices.front()].kind, SampleClass::terminus);
   EXPECT_EQ(r.samples[r.curves[0].indices.back()].kind, SampleClass::terminus);
-  EXPECT_LT(r.stats.passes, 200u);
+  EXPECT_LT(r.stats.passes, 200u) << r.stats.passes;
   // A noisy end is not clean and may grow to the floor.
   auto noisy = arc(n, 1.0, 0.0, 1.5 * std::numbers::pi);
   add_noise(noisy, 0.002, 9);
