@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <numeric>
 
@@ -145,6 +146,53 @@ TEST(Blend, StageOnAnExactCircleKeepsEveryVertex) {
     EXPECT_NEAR(out[i].x, pts[i].x, 1e-12);
     EXPECT_NEAR(out[i].y, pts[i].y, 1e-12);
   }
+}
+
+// A noise-free open curve whose middle vertex holds a fit grown over several bends (an open end
+// that grew and was then linked): with the samples flagged clean, no vertex takes a projection
+// onto that fit, and every vertex stays on its sample; unflagged (or all flags 0: noisy input),
+// the blend is REF's and that fit pulls its neighbourhood.
+TEST(Blend, CleanSamplesTakeNoProjectionOntoAFitThatIsNotExact) {
+  using namespace fitconnect::detail;
+  const std::uint32_t n = 41, middle = 20;
+  std::vector<Point> pts(n);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const double x = -1.0 + 2.0 * i / (n - 1);
+    pts[i] = {x, 0.1 * std::sin(5.0 * x)};
+  }
+  std::vector<State> state(n, State::curve);
+  Links links(n, {kNone, kNone});
+  std::vector<PointFit> fit(n);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    links[i] = {i > 0 ? i - 1 : kNone, i + 1 < n ? i + 1 : kNone};
+    // Three points (exact) on each fit; the two ends fit their two inner neighbours.
+    fit[i] = make_fit(pts, i, i == 0       ? std::vector<std::uint32_t>{1, 2}
+                              : i + 1 == n ? std::vector<std::uint32_t>{n - 2, n - 3}
+                                           : std::vector<std::uint32_t>{i - 1, i + 1});
+  }
+  state[0] = state[n - 1] = State::terminus;
+  std::vector<std::uint32_t> all;  // the middle vertex's neighbours by distance (the whole curve)
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (i != middle) all.push_back(i);
+  std::sort(all.begin(), all.end(), [&](auto a, auto b) {
+    return squared_distance(pts[a], pts[middle]) < squared_distance(pts[b], pts[middle]);
+  });
+  fit[middle] = make_fit(pts, middle, all);
+  ASSERT_TRUE(fit[middle].conforming);
+
+  const auto plain = blend_positions(pts, state, links, fit);
+  const std::vector<std::uint8_t> none(n, 0), every(n, 1);
+  const auto unflagged = blend_positions(pts, state, links, fit, 1, {}, none);
+  const auto flagged = blend_positions(pts, state, links, fit, 2, {}, every);
+  double pulled = 0.0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    EXPECT_EQ(unflagged[i].x, plain[i].x) << "sample " << i;
+    EXPECT_EQ(unflagged[i].y, plain[i].y) << "sample " << i;
+    pulled = std::max(pulled, distance(plain[i], pts[i]));
+    EXPECT_NEAR(flagged[i].x, pts[i].x, 1e-12) << "sample " << i;
+    EXPECT_NEAR(flagged[i].y, pts[i].y, 1e-12) << "sample " << i;
+  }
+  EXPECT_GT(pulled, 1e-3);  // REF's blend does move them
 }
 
 // reconstruct() blends in its spatial numbering and passes the work set's order as sum_order: the

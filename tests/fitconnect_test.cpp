@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "fitconnect/fitconnect.h"
+#include "fitconnect/sample.h"
 #include "manifold_check.h"
 #include "moved_copies.h"
 #include "shapes.h"
@@ -477,6 +478,36 @@ TEST(FitConnect, NoiseFreeOpenEndsSettleAtTheirFeatureBound) {
   const Result rn = run(shuffled(noisy, 5));
   ASSERT_EQ(check_manifold(rn, n), "");
   EXPECT_GT(rn.stats.passes, 600u);
+}
+
+// A noise-free sine whose amplitude grows along x (the sampler's 'sine', paper Fig. 17): its
+// end's fits are never clean (no circle fits several bends), but its neighbourhood is, so the
+// end settles at its feature bound. REF's end grew on until its fit conformed over the bends
+// (200 to 1,000 samples: 8 to 94 samples lost where it cut the curve), or to the whole input,
+// and blending then pulled the vertices towards that fit (precision 0.71 at 1,000 samples).
+TEST(FitConnect, NoiseFreeSineKeepsEverySampleWhereItIs) {
+  ShapeSpec spec;
+  spec.kind = ShapeKind::sine;
+  const GroundTruth truth = make_shape(spec);
+  for (std::size_t n : {300, 500, 1000}) {
+    SampleOptions sampling;
+    sampling.count = n;
+    const auto pts = sample_truth(truth, sampling).points;
+    ASSERT_EQ(pts.size(), n);
+    const Result r = run(pts);
+    ASSERT_EQ(check_manifold(r, n), "") << n;
+    ASSERT_EQ(r.curves.size(), 1u) << n;
+    EXPECT_FALSE(r.curves[0].closed) << n;
+    EXPECT_EQ(r.curves[0].indices.size(), n);
+    EXPECT_LT(r.stats.passes, 200u) << n;
+    // Noise-free: every vertex stays on its sample (the spacing is 0.0023 at 1,000 samples).
+    double moved = 0.0;
+    for (std::size_t j = 0; j < r.curves[0].indices.size(); ++j) {
+      const Point raw = pts[r.curves[0].indices[j]], out = r.curves[0].points[j];
+      moved = std::max(moved, std::hypot(out.x - raw.x, out.y - raw.y));
+    }
+    EXPECT_LT(moved, 1e-6) << n;
+  }
 }
 
 TEST(FitConnect, OpenQuarterArcStaysOpenWithBothEndsFound) {

@@ -28,12 +28,38 @@ Point own_normal(std::span<const Point> pts, const PointFit& f, std::uint32_t k)
   return f.circle.normal_at(pts[k]);
 }
 
+/// Every fitted point of f (p included) lies within kCleanFitResidual times its reach of the fit.
+bool exact_fit(std::span<const Point> pts, const PointFit& f, std::uint32_t p) {
+  if (f.last_neighbour == static_cast<std::uint32_t>(-1)) return false;
+  const double band = kCleanFitResidual * distance(pts[p], pts[f.last_neighbour]);
+  return !residuals_above(f, pts, p, band, 1);
+}
+
 }  // namespace
 
 std::vector<Point> blend_positions(std::span<const Point> pts, const std::vector<State>& state,
                                    const Links& links, const std::vector<PointFit>& fit,
-                                   unsigned threads, std::span<const std::uint32_t> sum_order) {
+                                   unsigned threads, std::span<const std::uint32_t> sum_order,
+                                   std::span<const std::uint8_t> clean) {
   const std::size_t n = pts.size();
+  // 0. Which fits a clean sample may take a projection onto (only asked where one is clean).
+  std::vector<char> inexact;
+  if (!clean.empty()) {
+    inexact = large_vector<char>(n, char{0});
+    parallel_for(n, threads, [&](std::size_t begin, std::size_t end) {
+      for (auto i = static_cast<std::uint32_t>(begin); i < end; ++i) {
+        if (state[i] != State::curve || !fit[i].exists()) continue;
+        bool covers_clean = clean[i] != 0;
+        for (std::uint32_t k : fit[i].side.all()) covers_clean |= clean[k] != 0;
+        if (covers_clean) inexact[i] = exact_fit(pts, fit[i], i) ? 0 : 1;
+      }
+    });
+  }
+  // Whether owner i's projection counts for sample k: not if the fit is not exact and either
+  // lies on a noise-free stretch (an inexact fit of a clean owner is an end grown over bends).
+  const auto takes = [&](std::uint32_t k, std::uint32_t i) {
+    return clean.empty() || !inexact[i] || (!clean[k] && !clean[i]);
+  };
   std::vector<Point> sum = large_vector<Point>(n, Point{0.0, 0.0});
   std::vector<double> weight = large_vector<double>(n, 0.0);
   std::vector<char> frozen = large_vector<char>(n, char{0});
@@ -42,7 +68,7 @@ std::vector<Point> blend_positions(std::span<const Point> pts, const std::vector
     for (auto k = static_cast<std::uint32_t>(begin); k < end; ++k) {
       if (fixed_by_corner(state, links, k)) {
         frozen[k] = 1;
-      } else if (state[k] == State::curve && fit[k].exists()) {
+      } else if (state[k] == State::curve && fit[k].exists() && takes(k, k)) {
         sum[k] = fit[k].circle.project(pts[k]);
         weight[k] = 1.0;
       }
@@ -81,7 +107,7 @@ std::vector<Point> blend_positions(std::span<const Point> pts, const std::vector
       for (int s = 0; s < 2; ++s) {
         for (std::uint32_t k : fi.side[static_cast<std::size_t>(s)]) {
           const std::size_t at = slot++;
-          if (frozen[k] || !fit[k].exists()) continue;
+          if (frozen[k] || !fit[k].exists() || !takes(k, i)) continue;
           const Point nk = own_normal(pts, fit[k], k);
           if (nk.x == 0.0 && nk.y == 0.0) continue;  // k at its own centre (§9.6)
           // Intersections of the line pts[k] + t·nk with Γ(i).

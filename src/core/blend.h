@@ -20,9 +20,16 @@ namespace fitconnect::detail {
 /// \param sum_order  the owners in the order their contributions are added (empty: index order).
 ///   With the samples numbered spatially (spatial_order.h), SpatialOrder::unrank gives the sums
 ///   of the work set's numbering bit for bit, while the intersections are computed in memory order.
+/// \param clean  empty, or 1 where a sample lies on a noise-free stretch of curve
+///   (clean_neighbourhood()): such a sample takes no projection onto a fit that is not exact
+///   (a point of it farther off than kCleanFitResidual times its reach), its own included. A
+///   deviation from REF (docs/algorithm.md "Clean curves"): on noise-free samples the fits that
+///   are not exact are those of open ends grown over several bends, and every vertex they cover
+///   would move towards them.
 std::vector<Point> blend_positions(std::span<const Point> points, const std::vector<State>& state,
                                    const Links& links, const std::vector<PointFit>& fit,
                                    unsigned threads = 1,
-                                   std::span<const std::uint32_t> sum_order = {});
+                                   std::span<const std::uint32_t> sum_order = {},
+                                   std::span<const std::uint8_t> clean = {});
 
 }  // namespace fitconnect::detail

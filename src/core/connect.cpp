@@ -274,7 +274,7 @@ bool locally_exhausted(ConnectState& st, std::uint32_t p) {
     // The cheap test first; a clean fit stops at its first point off the band (one or two on
     // noisy samples).
     clean_end = st.knn[p].size() >= kGrowthFactor + kGrowthSlack && st.fit[p].exists() &&
-                is_clean_fit(st.fit[p], st.points, p);
+                is_clean_end(st, p);
     if (!clean_end && st.knn[p].size() < kOpenEndGrowthFloor) return false;
   }
   const bool bounded_by_features = links == 0 || clean_end;
@@ -394,6 +394,29 @@ void ConnectState::note_clean_fixed(std::uint32_t p) {
   clean_fixed_count += now;
   clean_fixed_count -= clean_fixed[p];
   clean_fixed[p] = now;
+}
+
+bool clean_neighbourhood(const NeighborIndex& index, std::uint32_t p, const GrowingNeighbors& knn) {
+  constexpr std::size_t m = kCleanFitMinSize - 1;
+  std::array<std::uint32_t, m> queried{};
+  std::span<const std::uint32_t> nearest = knn.cached();
+  if (nearest.size() >= m) {
+    nearest = nearest.first(m);
+  } else {
+    if (index.nearest_others(p, m, queried) < m) return false;
+    nearest = queried;
+  }
+  return is_clean_fit(make_fit(index.points(), p, nearest, SideOrder::always), index.points(), p);
+}
+
+bool is_clean_end(ConnectState& st, std::uint32_t p) {
+  return is_clean_fit(st.fit[p], st.points, p) || st.locally_clean(p);
+}
+
+bool ConnectState::locally_clean(std::uint32_t p) {
+  if (local_clean.empty()) local_clean.assign(size(), 0);
+  if (local_clean[p] == 0) local_clean[p] = clean_neighbourhood(index, p, knn[p]) ? 2 : 1;
+  return local_clean[p] == 2;
 }
 
 namespace {

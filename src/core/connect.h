@@ -202,6 +202,10 @@ struct ConnectState {
   std::size_t clean_fixed_count = 0;
   /// Sets clean_fixed[p] from p's state and fit.
   void note_clean_fixed(std::uint32_t p);
+  /// clean_neighbourhood() of p, computed on first use and kept (it depends on the samples alone).
+  [[nodiscard]] bool locally_clean(std::uint32_t p);
+  /// locally_clean()'s answers so far: 0 not asked yet, 1 no, 2 yes (allocated on first use).
+  std::vector<std::uint8_t> local_clean;
   /// Termini woken by a blocked open end (unblock_open_end()), each with that end: they grow at
   /// least until the end is in their K (rare, hence a map).
   std::unordered_map<std::uint32_t, std::uint32_t> woken_by;
@@ -258,6 +262,17 @@ inline std::size_t grown_size(std::size_t k, bool bounded) {
 
 /// True when q is in K(p), i.e. no farther from p than the last of K(p).
 bool holds_in_knn(const ConnectState& st, std::uint32_t p, std::uint32_t q);
+
+/// Whether sample p and its kCleanFitMinSize - 1 nearest other samples make a clean fit
+/// (is_clean_fit()): p lies on a noise-free stretch of curve, whatever K(p) has grown to. The
+/// points of a noise-free curve mostly settle with fits of 3 to 5 points, which is_clean_fit()
+/// cannot judge (three points always lie on a circle), and its open ends grow fits over several
+/// bends, which are not clean. `knn`: p's cached neighbours, used when they are enough.
+bool clean_neighbourhood(const NeighborIndex& index, std::uint32_t p, const GrowingNeighbors& knn);
+
+/// An open end of a noise-free curve (docs/algorithm.md "Clean open ends"): p's fit is clean
+/// (is_clean_fit()) or its neighbourhood is (clean_neighbourhood()).
+bool is_clean_end(ConnectState& st, std::uint32_t p);
 
 /// UnlinkOne (§5.5): clears slot i of p at both ends, demotes the former partner, adds p to Q.
 void unlink_one(ConnectState& st, std::uint32_t p, int i);

@@ -190,14 +190,15 @@ bool unblock_open_end(ConnectState& st, std::uint32_t p) {
   bool woke = false;
   for (std::uint32_t t : free_list) {
     if (st.state[t] != State::terminus || st.side_in(t, p) >= 0) continue;
-    // A terminus at the growth cap cannot grow towards p: woken, it would be settled again at
-    // once, and p would wake it again on its next visit, pass after pass.
-    if (st.knn[t].size() >= kGrowthCap) continue;
+    // A terminus at the growth cap, or holding every other sample (a tile's are not all there
+    // are), cannot grow towards p: woken, it would be settled again at once, and p would wake it
+    // again on its next visit, pass after pass.
+    if (st.knn[t].size() >= kGrowthCap || (!st.frontier && st.knn[t].exhausted(st.index))) continue;
     const bool reaches = holds_in_knn(st, t, p);
     // A terminus already holding p in K past the bound would be settled again at once, and so
     // would a clean one (bounded by its neighbours' fits, docs/algorithm.md "Clean open ends"):
     // p would wake it again on its next visit, pass after pass.
-    if (reaches && (st.knn[t].size() >= kOpenEndGrowthFloor || is_clean_fit(st.fit[t], st.points, t)))
+    if (reaches && (st.knn[t].size() >= kOpenEndGrowthFloor || is_clean_end(st, t)))
       continue;
     if (!reaches) st.woken_by[t] = p;
     st.set_state(t, State::conforming);

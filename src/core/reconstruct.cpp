@@ -139,6 +139,17 @@ Connection run_fitconnect(const NeighborIndex& index, const SpatialOrder& order,
   // Towards the output. The neighbour lists and R(q) are done with: free them
   // first, so that the blending's and the output's arrays can reuse their memory (at 10^6
   // samples each megabyte first touched costs milliseconds, docs/performance.md).
+  // Which samples lie on noise-free stretches of curve, for the blending (needs K(p)'s cache).
+  std::vector<std::uint8_t> clean;
+  if (options.denoise && st.spare_clean_curves) {
+    clean = large_vector<std::uint8_t>(n, std::uint8_t{0});
+    parallel_for(n, threads, [&](std::size_t begin, std::size_t end) {
+      for (auto i = static_cast<std::uint32_t>(begin); i < end; ++i)
+        clean[i] = !st.local_clean.empty() && st.local_clean[i] != 0
+                       ? st.local_clean[i] == 2
+                       : clean_neighbourhood(st.index, i, st.knn[i]);
+    });
+  }
   std::vector<GrowingNeighbors>().swap(st.knn);
   std::vector<std::uint32_t>().swap(st.prefetched);
   st.referrers = ReferrerLists(0);
@@ -148,7 +159,7 @@ Connection run_fitconnect(const NeighborIndex& index, const SpatialOrder& order,
     // made in the work set's order, so the positions are the same bit for bit.
     lap(t);  // the visit loop's time is booked by the caller
     const std::vector<Point> blended =
-        blend_positions(st.points, st.state, st.links, st.fit, threads, order.unrank);
+        blend_positions(st.points, st.state, st.links, st.fit, threads, order.unrank, clean);
     out.blended = large_vector<Point>(n);
     parallel_for(n, threads, [&](std::size_t begin, std::size_t end) {
       for (std::size_t i = begin; i < end; ++i) out.blended[order.rank[i]] = blended[i];
