@@ -397,16 +397,18 @@ void ConnectState::note_clean_fixed(std::uint32_t p) {
 }
 
 bool clean_neighbourhood(const NeighborIndex& index, std::uint32_t p, const GrowingNeighbors& knn) {
-  constexpr std::size_t m = kCleanFitMinSize - 1;
-  std::array<std::uint32_t, m> queried{};
-  std::span<const std::uint32_t> nearest = knn.cached();
-  if (nearest.size() >= m) {
-    nearest = nearest.first(m);
-  } else {
-    if (index.nearest_others(p, m, queried) < m) return false;
-    nearest = queried;
-  }
-  return is_clean_fit(make_fit(index.points(), p, nearest, SideOrder::always), index.points(), p);
+  // p first, then its nearest others: the points is_clean_fit() would judge on a fit of K(p)'s
+  // first kCleanFitMinSize - 1 (the fit alone is needed, not its side lists).
+  std::array<std::uint32_t, kCleanFitMinSize> fitted{};
+  fitted[0] = p;
+  const auto others = std::span(fitted).subspan(1);
+  const auto cached = knn.cached();
+  if (cached.size() >= others.size()) std::copy_n(cached.begin(), others.size(), others.begin());
+  else if (index.nearest_others(p, others.size(), others) < others.size()) return false;
+  const std::span<const Point> pts = index.points();
+  const CircleFit circle = fit_circle(pts, fitted);
+  if (!circle.valid) return false;
+  return residuals(circle, pts, fitted).max_abs <= kCleanFitResidual * distance(pts[p], pts[others.back()]);
 }
 
 bool is_clean_end(ConnectState& st, std::uint32_t p) {
@@ -415,7 +417,10 @@ bool is_clean_end(ConnectState& st, std::uint32_t p) {
 
 bool ConnectState::locally_clean(std::uint32_t p) {
   if (local_clean.empty()) local_clean.assign(size(), 0);
-  if (local_clean[p] == 0) local_clean[p] = clean_neighbourhood(index, p, knn[p]) ? 2 : 1;
+  if (local_clean[p] == 0) {
+    local_clean[p] = clean_neighbourhood(index, p, knn[p]) ? 2 : 1;
+    local_clean_found += local_clean[p] == 2;
+  }
   return local_clean[p] == 2;
 }
 

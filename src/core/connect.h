@@ -204,8 +204,10 @@ struct ConnectState {
   void note_clean_fixed(std::uint32_t p);
   /// clean_neighbourhood() of p, computed on first use and kept (it depends on the samples alone).
   [[nodiscard]] bool locally_clean(std::uint32_t p);
-  /// locally_clean()'s answers so far: 0 not asked yet, 1 no, 2 yes (allocated on first use).
+  /// locally_clean()'s answers so far: 0 not asked yet, 1 no, 2 yes (allocated on first use),
+  /// and how many were yes (in the tile phase, summed over the tiles).
   std::vector<std::uint8_t> local_clean;
+  std::size_t local_clean_found = 0;
   /// Termini woken by a blocked open end (unblock_open_end()), each with that end: they grow at
   /// least until the end is in their K (rare, hence a map).
   std::unordered_map<std::uint32_t, std::uint32_t> woken_by;

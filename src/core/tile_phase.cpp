@@ -88,6 +88,7 @@ TileRun run_tile(ConnectState& st, const SpatialOrder& order, const TiledOrder& 
   }
   const std::lock_guard lock(shared);
   st.clean_fixed_count += ts.clean_fixed_count;
+  st.local_clean_found += ts.local_clean_found;
   // R(q) of a sample of this tile holds samples of this tile only, in the tile's order of
   // insertion: the order of tiles merged does not change any list.
   for (std::uint32_t q = 0; q < m; ++q)
