@@ -37,6 +37,27 @@ bool exact_fit(std::span<const Point> pts, const PointFit& f, std::uint32_t p) {
 
 }  // namespace
 
+std::vector<std::uint8_t> clean_samples(std::span<const Point> pts, const std::vector<State>& state,
+                                        const std::vector<PointFit>& fit, unsigned threads,
+                                        const std::function<bool(std::uint32_t)>& is_clean) {
+  const std::size_t n = pts.size();
+  std::vector<std::uint8_t> asked = large_vector<std::uint8_t>(n, std::uint8_t{0});
+  parallel_for(n, threads, [&](std::size_t begin, std::size_t end) {
+    for (auto i = static_cast<std::uint32_t>(begin); i < end; ++i)
+      if (state[i] == State::curve && fit[i].exists() && !exact_fit(pts, fit[i], i)) asked[i] = 2;
+  });
+  // The samples of the inexact fits (one thread: writes to shared bytes; such fits are few).
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (asked[i] == 2)
+      for (std::uint32_t k : fit[i].side.all()) asked[k] = std::max<std::uint8_t>(asked[k], 1);
+  std::vector<std::uint8_t> clean = large_vector<std::uint8_t>(n, std::uint8_t{0});
+  parallel_for(n, threads, [&](std::size_t begin, std::size_t end) {
+    for (auto k = static_cast<std::uint32_t>(begin); k < end; ++k)
+      if (asked[k]) clean[k] = is_clean(k) ? 1 : 0;
+  });
+  return clean;
+}
+
 std::vector<Point> blend_positions(std::span<const Point> pts, const std::vector<State>& state,
                                    const Links& links, const std::vector<PointFit>& fit,
                                    unsigned threads, std::span<const std::uint32_t> sum_order,

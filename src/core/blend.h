@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -26,6 +27,14 @@ namespace fitconnect::detail {
 ///   deviation from REF (docs/algorithm.md "Clean curves"): on noise-free samples the fits that
 ///   are not exact are those of open ends grown over several bends, and every vertex they cover
 ///   would move towards them.
+/// \brief The `clean` argument of blend_positions(): 1 where `is_clean(k)` holds, asked only of
+/// the samples it can matter for (a CURVE owner whose fit is not exact, and the samples of that
+/// fit; 0 elsewhere). On a noise-free curve most fits are exact, and the test costs a neighbour
+/// query per sample. `is_clean` is called from worker threads.
+std::vector<std::uint8_t> clean_samples(std::span<const Point> points, const std::vector<State>& state,
+                                        const std::vector<PointFit>& fit, unsigned threads,
+                                        const std::function<bool(std::uint32_t)>& is_clean);
+
 std::vector<Point> blend_positions(std::span<const Point> points, const std::vector<State>& state,
                                    const Links& links, const std::vector<PointFit>& fit,
                                    unsigned threads = 1,

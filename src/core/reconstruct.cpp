@@ -140,19 +140,14 @@ Connection run_fitconnect(const NeighborIndex& index, const SpatialOrder& order,
   // first, so that the blending's and the output's arrays can reuse their memory (at 10^6
   // samples each megabyte first touched costs milliseconds, docs/performance.md).
   // Which samples lie on noise-free stretches of curve, for the blending (needs K(p)'s cache).
-  // Asked only where the loop met a clean fit or neighbourhood: noisy inputs have none (and
-  // the test of every sample would cost a fifth of the time of a small file).
+  // Asked only where the loop met a clean fit or neighbourhood: noisy inputs have none.
   std::vector<std::uint8_t> clean;
   if (options.denoise && st.spare_clean_curves &&
-      (st.clean_fixed_count > 0 || st.local_clean_found > 0)) {
-    clean = large_vector<std::uint8_t>(n, std::uint8_t{0});
-    parallel_for(n, threads, [&](std::size_t begin, std::size_t end) {
-      for (auto i = static_cast<std::uint32_t>(begin); i < end; ++i)
-        clean[i] = !st.local_clean.empty() && st.local_clean[i] != 0
-                       ? st.local_clean[i] == 2
-                       : clean_neighbourhood(st.index, i, st.knn[i]);
+      (st.clean_fixed_count > 0 || st.local_clean_found > 0))
+    clean = clean_samples(st.points, st.state, st.fit, threads, [&st](std::uint32_t k) {
+      return !st.local_clean.empty() && st.local_clean[k] != 0 ? st.local_clean[k] == 2
+                                                                : clean_neighbourhood(st.index, k, st.knn[k]);
     });
-  }
   std::vector<GrowingNeighbors>().swap(st.knn);
   std::vector<std::uint32_t>().swap(st.prefetched);
   st.referrers = ReferrerLists(0);
