@@ -425,6 +425,23 @@ if(TARGET fitconnect_cli AND COMMAND fitconnect_cli_test)
     STDOUT "\"hausdorff\": (0\\.00[0-9]*|[0-9.]+e-[0-9]+),.*\"precision\": (1\\.0[0-9]*|0\\.99[0-9]*),"
     REQUIRES cli_outliers_default)
 
+  # Local blending (Options::local_blend): on a noisy open sine the ends' grown fits are left out
+  # and the curve stays on its truth; --ref-blend blends with them (positions differ, the same
+  # curve) and flattens it.
+  fitconnect_cli_test(cli_blend_sample ARGS sample|sine|--count|500|--noise|0.002|-o|${S}/bsine.xy|--truth|${S}/bsine_truth.json
+    STDERR "sampled 500 points \\(0 outliers\\) from sine" SETUP cli_blend_sample)
+  fitconnect_cli_test(cli_blend_local ARGS reconstruct|${S}/bsine.xy|-o|${S}/bsine_local.json
+    STDOUT "500 points -> 1 curve \\(0 closed, 1 open\\)" REQUIRES cli_blend_sample SETUP cli_blend_local)
+  fitconnect_cli_test(cli_blend_ref ARGS reconstruct|${S}/bsine.xy|--ref-blend|-o|${S}/bsine_ref.json
+    STDOUT "500 points -> 1 curve \\(0 closed, 1 open\\)" DIFFERENT "${S}/bsine_local.json|${S}/bsine_ref.json"
+    REQUIRES cli_blend_local SETUP cli_blend_ref)
+  fitconnect_cli_test(cli_blend_local_eval ARGS eval|${S}/bsine_local.json|--truth|${S}/bsine_truth.json|--json
+    STDOUT "\"precision\": (1\\.0[0-9]*|0\\.99[0-9]*),"
+    REQUIRES cli_blend_local)
+  fitconnect_cli_test(cli_blend_ref_eval ARGS eval|${S}/bsine_ref.json|--truth|${S}/bsine_truth.json|--json
+    STDOUT "\"precision\": 0\\.[0-8][0-9]*,"
+    REQUIRES cli_blend_ref)
+
   # sample -> reconstruct -> eval on a clean circle: one closed curve, coverage ~1.
   fitconnect_cli_test(cli_pipeline_sample ARGS sample|circle|--count|200|-o|${S}/clean.xy|--truth|${S}/clean_truth.json
     STDERR "sampled 200 points \\(0 outliers\\) from circle" SETUP cli_pipeline_sample)

@@ -182,8 +182,8 @@ TEST(Blend, CleanSamplesTakeNoProjectionOntoAFitThatIsNotExact) {
 
   const auto plain = blend_positions(pts, state, links, fit);
   const std::vector<std::uint8_t> none(n, 0), every(n, 1);
-  const auto unflagged = blend_positions(pts, state, links, fit, 1, {}, none);
-  const auto flagged = blend_positions(pts, state, links, fit, 2, {}, every);
+  const auto unflagged = blend_positions(pts, state, links, fit, 1, {}, true, none);
+  const auto flagged = blend_positions(pts, state, links, fit, 2, {}, true, every);
   double pulled = 0.0;
   for (std::uint32_t i = 0; i < n; ++i) {
     EXPECT_EQ(unflagged[i].x, plain[i].x) << "sample " << i;
@@ -193,6 +193,48 @@ TEST(Blend, CleanSamplesTakeNoProjectionOntoAFitThatIsNotExact) {
     EXPECT_NEAR(flagged[i].y, pts[i].y, 1e-12) << "sample " << i;
   }
   EXPECT_GT(pulled, 1e-3);  // REF's blend does move them
+}
+
+// An open curve whose end's partner holds a fit of the whole curve (an end grown over the bends,
+// then linked): more than 8 times its CURVE partners' 3-point fits + 32, so local blending takes
+// no projection from it; REF's does, and moves the vertices it covers.
+TEST(Blend, NoVertexTakesAProjectionOntoAGrownFit) {
+  using namespace fitconnect::detail;
+  const std::uint32_t n = 101, grown = 50;
+  std::vector<Point> pts(n);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const double x = -1.0 + 2.0 * i / (n - 1);
+    pts[i] = {x, 0.1 * std::sin(8.0 * x)};
+  }
+  std::vector<State> state(n, State::curve);
+  state[0] = state[n - 1] = State::terminus;
+  Links links(n, {kNone, kNone});
+  std::vector<PointFit> fit(n);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    links[i] = {i > 0 ? i - 1 : kNone, i + 1 < n ? i + 1 : kNone};
+    fit[i] = make_fit(pts, i, i == 0       ? std::vector<std::uint32_t>{1, 2}
+                              : i + 1 == n ? std::vector<std::uint32_t>{n - 2, n - 3}
+                                           : std::vector<std::uint32_t>{i - 1, i + 1});
+  }
+  std::vector<std::uint32_t> all;
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (i != grown) all.push_back(i);
+  std::sort(all.begin(), all.end(), [&](auto a, auto b) {
+    return squared_distance(pts[a], pts[grown]) < squared_distance(pts[b], pts[grown]);
+  });
+  fit[grown] = make_fit(pts, grown, all);
+  ASSERT_TRUE(fit[grown].conforming);
+  EXPECT_TRUE(grown_fit(state, links, fit, grown));
+  EXPECT_FALSE(grown_fit(state, links, fit, grown + 1));
+  const auto ref = blend_positions(pts, state, links, fit, 1);
+  const auto local = blend_positions(pts, state, links, fit, 2, {}, true);
+  double pulled = 0.0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    pulled = std::max(pulled, distance(ref[i], pts[i]));
+    EXPECT_NEAR(local[i].x, pts[i].x, 1e-12) << "sample " << i;
+    EXPECT_NEAR(local[i].y, pts[i].y, 1e-12) << "sample " << i;
+  }
+  EXPECT_GT(pulled, 1e-3);
 }
 
 // reconstruct() blends in its spatial numbering and passes the work set's order as sum_order: the

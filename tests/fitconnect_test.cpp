@@ -510,6 +510,33 @@ TEST(FitConnect, NoiseFreeSineKeepsEverySampleWhereItIs) {
   }
 }
 
+// A noisy sine (noise 0.002, a fifth of the final amplitude's curvature radius): its open ends
+// grow over the bends and are then linked with fits of most of the curve. REF blends every vertex
+// with those fits and flattens the sine; local blending leaves them out.
+TEST(FitConnect, LocalBlendingKeepsANoisyOpenSineOnItsTruth) {
+  ShapeSpec spec;
+  spec.kind = ShapeKind::sine;
+  const GroundTruth truth = make_shape(spec);
+  for (std::uint64_t seed : {1, 2}) {
+    SampleOptions sampling;
+    sampling.count = 500;
+    sampling.noise = Amount{0.002};
+    sampling.seed = seed;
+    const auto pts = sample_truth(truth, sampling).points;
+    Options local, ref;
+    ref.local_blend = false;
+    const Result rl = reconstruct(pts, local), rr = reconstruct(pts, ref);
+    ASSERT_EQ(check_manifold(rl, pts.size()), "");
+    // The same curves: blending moves vertices, it decides nothing.
+    ASSERT_EQ(rl.curves.size(), rr.curves.size());
+    for (std::size_t c = 0; c < rl.curves.size(); ++c) EXPECT_EQ(rl.curves[c].indices, rr.curves[c].indices);
+    const Evaluation el = evaluate(rl, truth.curves), er = evaluate(rr, truth.curves);
+    EXPECT_LT(el.distance.output_to_truth.rms, 0.002) << "seed " << seed;
+    EXPECT_GT(er.distance.output_to_truth.rms, 0.005) << "seed " << seed;
+    EXPECT_GT(el.precision, 0.999) << "seed " << seed;
+  }
+}
+
 TEST(FitConnect, OpenQuarterArcStaysOpenWithBothEndsFound) {
   const std::size_t n = 60;
   const auto arc_points = arc(n, 1.0, 0.0, std::numbers::pi / 2);

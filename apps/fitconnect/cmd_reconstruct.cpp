@@ -38,6 +38,7 @@ struct ReconstructArgs {
   bool ref_outliers = false;
   bool ref_end_fits = false;
   bool ref_purges = false;
+  bool ref_blend = false;
   std::uint64_t max_points = Options{}.max_points;
   std::uint64_t max_work = 0;
   std::uint64_t max_passes = Options{}.max_passes;
@@ -102,6 +103,7 @@ Options make_options(const ReconstructArgs& a) {
   options.remove_fit_outliers = !a.ref_outliers;
   options.reject_noisier_end_fits = !a.ref_end_fits;
   options.spare_clean_curves = !a.ref_purges;
+  options.local_blend = !a.ref_blend;
   options.schedule = parse_schedule(a.schedule);
   // Progress on standard error (share of samples settled), for long runs: when stderr is a
   // terminal, or forced with --progress. The line is cleared when the run ends.
@@ -336,6 +338,14 @@ Action add_reconstruct_command(CLI::App& app) {
                "data (noisy samples have no clean fits), but noise-free drawings with junctions "
                "are eaten from their ends where the ends grow far enough (with --ref-open-ends a "
                "T of 1,800 samples keeps 706 of them instead of 1,645).");
+  sub->add_flag("--ref-blend", args->ref_blend,
+               "Blend every vertex with every fit that covers it, as the authors' program does, "
+               "instead of leaving out the fits of curve points that grew far past their "
+               "neighbours' (more than 8 times their curve partners' fits + 32 points: open ends "
+               "grown over the bends of an open curve) and, on noise-free stretches, fits that "
+               "are not exact. For comparisons with REF; the same result on the paper's data, "
+               "but open curves are flattened towards those fits (a sine of 500 samples with "
+               "noise 0.002: RMS error 0.0135 against its truth instead of 0.0007).");
   sub->add_option("--schedule", args->schedule,
                   "Visit order of the FitConnect loop: tiled (the default: REF's passes, made "
                   "tile by tile over spatial tiles of up to 8,192 points; the same result as "

@@ -98,6 +98,15 @@ struct Options {
   /// changes.
   /// false: REF's rule (for comparison).
   bool spare_clean_curves = true;
+  /// Blend with local fits only (docs/algorithm.md "Local blending"): a vertex takes no
+  /// projection onto the fit of a curve point that grew far past its curve neighbours' fits
+  /// (more than 8 times the larger of its CURVE partners' fits + 32 points: an open end that grew
+  /// over the bends and was then linked), and on a noise-free stretch of curve none onto a fit
+  /// that is not exact. REF blends with every fit, and such a fit, spanning several bends of an
+  /// open curve, pulls every vertex it covers towards it (a sine of 500 samples with noise 0.002:
+  /// RMS error 0.0135 against its truth, 0.0007 with this rule). No shared data file changes.
+  /// false: REF's blending (for comparison).
+  bool local_blend = true;
   /// Called now and then with the fraction of samples settled (0..1), from the calling thread;
   /// never lower than the call before (the highest share so far). May throw to stop the run.
   std::function<void(double)> progress;

@@ -135,6 +135,7 @@ def reconstruct(
     ref_outliers: bool = False,
     ref_end_fits: bool = False,
     ref_purges: bool = False,
+    ref_blend: bool = False,
     schedule: str = "tiled",
     threads: int = 0,
     progress: Callable[[float], Any] | None = None,
@@ -179,6 +180,13 @@ def reconstruct(
             paper's data (noisy samples have no clean fits); noise-free drawings with junctions
             are eaten from their ends where the ends grow far enough (with ref_open_ends=True a
             T of 1,800 samples keeps 706 of them instead of 1,645).
+        ref_blend: blend every vertex with every fit that covers it, as the authors' program
+            does, instead of leaving out the fits of curve points that grew far past their
+            neighbours' (more than 8 times their curve partners' fits + 32 points: open ends
+            grown over the bends of an open curve) and, on noise-free stretches, fits that are
+            not exact. For comparisons with REF: the same result on the paper's data, but open
+            curves are flattened towards those fits (a sine of 500 samples with noise 0.002: RMS
+            error 0.0135 against its truth instead of 0.0007).
         schedule: the visit order of the FitConnect loop. ``"tiled"`` (the default) makes REF's
             passes tile by tile over spatial tiles of up to 8,192 points: the same result as
             ``"reference"`` on inputs of up to 8,192 points; on larger ones the tiles are first
@@ -227,6 +235,8 @@ def reconstruct(
         raise TypeError(f"ref_end_fits must be a bool, got {type(ref_end_fits).__name__}")
     if not isinstance(ref_purges, (bool, np.bool_)):
         raise TypeError(f"ref_purges must be a bool, got {type(ref_purges).__name__}")
+    if not isinstance(ref_blend, (bool, np.bool_)):
+        raise TypeError(f"ref_blend must be a bool, got {type(ref_blend).__name__}")
     if not isinstance(schedule, str):
         raise TypeError(
             f"schedule must be a str, one of {SCHEDULES}, got {type(schedule).__name__}"
@@ -249,6 +259,7 @@ def reconstruct(
         bool(ref_outliers),
         bool(ref_end_fits),
         bool(ref_purges),
+        bool(ref_blend),
         schedule,
         int(threads),
         progress,

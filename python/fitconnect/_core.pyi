@@ -84,6 +84,7 @@ def reconstruct(
     ref_outliers: bool = False,
     ref_end_fits: bool = False,
     ref_purges: bool = False,
+    ref_blend: bool = False,
     schedule: str = "tiled",
     threads: int = 0,
     progress: Callable[[float], Any] | None = None,

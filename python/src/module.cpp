@@ -82,7 +82,7 @@ py::array per_sample(PyResult& r, std::optional<py::array>& cache, F f) {
 PyResult run_reconstruct(const PointArray& points, const std::string& method, bool denoise,
                          std::uint64_t max_work, std::uint64_t max_passes, bool ref_open_ends,
                          bool ref_outliers, bool ref_end_fits, bool ref_purges,
-                         const std::string& schedule,
+                         bool ref_blend, const std::string& schedule,
                          unsigned threads,
                          const py::object& progress) {
   if (points.ndim() != 2 || points.shape(1) != 2)
@@ -96,6 +96,7 @@ PyResult run_reconstruct(const PointArray& points, const std::string& method, bo
   options.remove_fit_outliers = !ref_outliers;
   options.reject_noisier_end_fits = !ref_end_fits;
   options.spare_clean_curves = !ref_purges;
+  options.local_blend = !ref_blend;
   options.schedule = parse_schedule(schedule);
   options.threads = threads;
   // The library reports progress from this thread, which has released the GIL: take it back to
@@ -645,9 +646,9 @@ void bind(py::module_& m) {
   m.def("reconstruct", &run_reconstruct, py::arg("points").noconvert(), py::arg("method"),
         py::arg("denoise"), py::arg("max_work") = 0, py::arg("max_passes") = Options{}.max_passes,
         py::arg("ref_open_ends") = false, py::arg("ref_outliers") = false,
-        py::arg("ref_end_fits") = false, py::arg("ref_purges") = false, py::arg("schedule") = "tiled", py::arg("threads") = 0u, py::arg("progress") = py::none(),
+        py::arg("ref_end_fits") = false, py::arg("ref_purges") = false, py::arg("ref_blend") = false, py::arg("schedule") = "tiled", py::arg("threads") = 0u, py::arg("progress") = py::none(),
         "reconstruct(points, method, denoise, max_work=0, max_passes=99999, ref_open_ends=False, "
-        "ref_outliers=False, ref_end_fits=False, ref_purges=False, schedule='tiled', threads=0, "
+        "ref_outliers=False, ref_end_fits=False, ref_purges=False, ref_blend=False, schedule='tiled', threads=0, "
         "progress=None) -> "
         "Result\n\n"
         "The unchecked core call: points must be a C-contiguous float64 array of shape (N, 2). "

@@ -94,6 +94,7 @@ def test_reconstruct_signature_is_keyword_only_after_points():
         "ref_outliers",
         "ref_end_fits",
         "ref_purges",
+        "ref_blend",
         "schedule",
         "threads",
         "progress",

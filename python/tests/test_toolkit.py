@@ -217,3 +217,18 @@ def test_bad_evaluate_arguments_raise_clear_errors(tmp_path):
     (tmp_path / "bad.json").write_text('{"format": "fitconnect", "version": 1}')
     with pytest.raises(ValueError, match="not a fitconnect truth file"):
         fitconnect.evaluate(r, tmp_path / "bad.json")
+
+
+def test_ref_blend_reaches_the_core_and_is_checked():
+    # A noisy open sine: its ends grow over the bends and are linked with fits of most of the
+    # curve. Local blending (the default) leaves those fits out and stays on the truth; REF's
+    # blend (ref_blend=True) flattens the sine. The curves are the same, only positions move.
+    s = fitconnect.sample("sine", count=500, noise=0.002, seed=1)
+    local = fitconnect.reconstruct(s.points)
+    ref = fitconnect.reconstruct(s.points, ref_blend=True)
+    assert [list(c.indices) for c in local.curves] == [list(c.indices) for c in ref.curves]
+    ev_local, ev_ref = fitconnect.evaluate(local, s), fitconnect.evaluate(ref, s)
+    assert ev_local["output_to_truth"]["rms"] < 0.002 < 0.005 < ev_ref["output_to_truth"]["rms"]
+    assert ev_local["precision"] > 0.999 > 0.95 > ev_ref["precision"]
+    with pytest.raises(TypeError, match="ref_blend must be a bool"):
+        fitconnect.reconstruct(s.points, ref_blend=1)

@@ -58,28 +58,41 @@ std::vector<std::uint8_t> clean_samples(std::span<const Point> pts, const std::v
   return clean;
 }
 
+bool grown_fit(const std::vector<State>& state, const Links& links, const std::vector<PointFit>& fit,
+               std::uint32_t i) {
+  std::size_t feature = 0;
+  for (std::uint32_t t : links[i])
+    if (t != kNone && state[t] == State::curve && fit[t].exists()) feature = std::max(feature, fit[t].size());
+  return feature > 0 && fit[i].size() > kGrowthFactor * feature + kGrowthSlack;
+}
+
 std::vector<Point> blend_positions(std::span<const Point> pts, const std::vector<State>& state,
                                    const Links& links, const std::vector<PointFit>& fit,
                                    unsigned threads, std::span<const std::uint32_t> sum_order,
-                                   std::span<const std::uint8_t> clean) {
+                                   bool local, std::span<const std::uint8_t> clean) {
   const std::size_t n = pts.size();
-  // 0. Which fits a clean sample may take a projection onto (only asked where one is clean).
-  std::vector<char> inexact;
-  if (!clean.empty()) {
-    inexact = large_vector<char>(n, char{0});
+  // 0. Local blending: 1 marks an owner no sample takes a projection from, 2 one that only the
+  // samples on noise-free stretches take none from (an inexact fit with a clean sample in reach).
+  std::vector<char> skipped;
+  if (local) {
+    skipped = large_vector<char>(n, char{0});
     parallel_for(n, threads, [&](std::size_t begin, std::size_t end) {
       for (auto i = static_cast<std::uint32_t>(begin); i < end; ++i) {
         if (state[i] != State::curve || !fit[i].exists()) continue;
+        if (grown_fit(state, links, fit, i)) {
+          skipped[i] = 1;
+          continue;
+        }
+        if (clean.empty()) continue;
         bool covers_clean = clean[i] != 0;
         for (std::uint32_t k : fit[i].side.all()) covers_clean |= clean[k] != 0;
-        if (covers_clean) inexact[i] = exact_fit(pts, fit[i], i) ? 0 : 1;
+        if (covers_clean && !exact_fit(pts, fit[i], i)) skipped[i] = clean[i] ? 1 : 2;
       }
     });
   }
-  // Whether owner i's projection counts for sample k: not if the fit is not exact and either
-  // lies on a noise-free stretch (an inexact fit of a clean owner is an end grown over bends).
+  // Whether owner i's projection counts for sample k.
   const auto takes = [&](std::uint32_t k, std::uint32_t i) {
-    return clean.empty() || !inexact[i] || (!clean[k] && !clean[i]);
+    return skipped.empty() || skipped[i] == 0 || (skipped[i] == 2 && !clean[k]);
   };
   std::vector<Point> sum = large_vector<Point>(n, Point{0.0, 0.0});
   std::vector<double> weight = large_vector<double>(n, 0.0);

@@ -21,12 +21,20 @@ namespace fitconnect::detail {
 /// \param sum_order  the owners in the order their contributions are added (empty: index order).
 ///   With the samples numbered spatially (spatial_order.h), SpatialOrder::unrank gives the sums
 ///   of the work set's numbering bit for bit, while the intersections are computed in memory order.
+/// \param local  Options::local_blend, a deviation from REF (docs/algorithm.md "Local
+///   blending"): no sample takes a projection onto the fit of a grown owner (grown_fit()); a
+///   sample flagged in `clean` takes none onto a fit that is not exact (a point of it farther off
+///   than kCleanFitResidual times its reach), its own included; and a flagged owner whose fit is
+///   not exact gives none. Such fits are those of open ends grown over several bends of an open
+///   curve and then linked, and every vertex they cover would move towards them.
 /// \param clean  empty, or 1 where a sample lies on a noise-free stretch of curve
-///   (clean_neighbourhood()): such a sample takes no projection onto a fit that is not exact
-///   (a point of it farther off than kCleanFitResidual times its reach), its own included. A
-///   deviation from REF (docs/algorithm.md "Clean curves"): on noise-free samples the fits that
-///   are not exact are those of open ends grown over several bends, and every vertex they cover
-///   would move towards them.
+///   (clean_samples()).
+std::vector<Point> blend_positions(std::span<const Point> points, const std::vector<State>& state,
+                                   const Links& links, const std::vector<PointFit>& fit,
+                                   unsigned threads = 1,
+                                   std::span<const std::uint32_t> sum_order = {},
+                                   bool local = false, std::span<const std::uint8_t> clean = {});
+
 /// \brief The `clean` argument of blend_positions(): 1 where `is_clean(k)` holds, asked only of
 /// the samples it can matter for (a CURVE owner whose fit is not exact, and the samples of that
 /// fit; 0 elsewhere). On a noise-free curve most fits are exact, and the test costs a neighbour
@@ -35,10 +43,10 @@ std::vector<std::uint8_t> clean_samples(std::span<const Point> points, const std
                                         const std::vector<PointFit>& fit, unsigned threads,
                                         const std::function<bool(std::uint32_t)>& is_clean);
 
-std::vector<Point> blend_positions(std::span<const Point> points, const std::vector<State>& state,
-                                   const Links& links, const std::vector<PointFit>& fit,
-                                   unsigned threads = 1,
-                                   std::span<const std::uint32_t> sum_order = {},
-                                   std::span<const std::uint8_t> clean = {});
+/// A CURVE point's fit that grew far past its curve neighbours': more than kGrowthFactor times
+/// the larger of its CURVE partners' fits plus kGrowthSlack points (the bound at which a pending
+/// point stops growing, connect.h): an open end grown that far and then linked (D1).
+bool grown_fit(const std::vector<State>& state, const Links& links, const std::vector<PointFit>& fit,
+               std::uint32_t i);
 
 }  // namespace fitconnect::detail

@@ -247,8 +247,6 @@ bool bypassed_by_curve(const ConnectState& st, std::uint32_t p) {
 /// gap waits to be closed) is bounded as an unlinked point is: REF grows it one neighbour a pass
 /// until it holds the whole input, and at T-junctions one end after another does (docs/algorithm.md
 /// "Clean open ends").
-constexpr std::size_t kGrowthFactor = 8;
-constexpr std::size_t kGrowthSlack = 32;
 constexpr std::size_t kOwnFitGrowthFactor = 32;
 
 bool locally_exhausted(ConnectState& st, std::uint32_t p) {

@@ -238,6 +238,11 @@ struct ConnectState {
   }
 };
 
+/// Local exhaustion's bound (connect.cpp, locally_exhausted()): a pending point stops growing at
+/// kGrowthFactor times the largest fit among its settled neighbours plus kGrowthSlack. Blending
+/// uses the same measure for a fit that grew past its neighbours' (blend_positions()).
+inline constexpr std::size_t kGrowthFactor = 8;
+inline constexpr std::size_t kGrowthSlack = 32;
 /// The smallest K a linked open end is bounded at (connect.cpp, locally_exhausted()).
 inline constexpr std::size_t kOpenEndGrowthFloor = 1024;
 /// The floor is also where an unlinked pending point stops (connect.cpp). No pending point grows

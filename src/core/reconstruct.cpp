@@ -142,7 +142,7 @@ Connection run_fitconnect(const NeighborIndex& index, const SpatialOrder& order,
   // Which samples lie on noise-free stretches of curve, for the blending (needs K(p)'s cache).
   // Asked only where the loop met a clean fit or neighbourhood: noisy inputs have none.
   std::vector<std::uint8_t> clean;
-  if (options.denoise && st.spare_clean_curves &&
+  if (options.denoise && options.local_blend &&
       (st.clean_fixed_count > 0 || st.local_clean_found > 0))
     clean = clean_samples(st.points, st.state, st.fit, threads, [&st](std::uint32_t k) {
       return !st.local_clean.empty() && st.local_clean[k] != 0 ? st.local_clean[k] == 2
@@ -157,7 +157,8 @@ Connection run_fitconnect(const NeighborIndex& index, const SpatialOrder& order,
     // made in the work set's order, so the positions are the same bit for bit.
     lap(t);  // the visit loop's time is booked by the caller
     const std::vector<Point> blended =
-        blend_positions(st.points, st.state, st.links, st.fit, threads, order.unrank, clean);
+        blend_positions(st.points, st.state, st.links, st.fit, threads, order.unrank,
+                        options.local_blend, clean);
     out.blended = large_vector<Point>(n);
     parallel_for(n, threads, [&](std::size_t begin, std::size_t end) {
       for (std::size_t i = begin; i < end; ++i) out.blended[order.rank[i]] = blended[i];
