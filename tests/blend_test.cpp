@@ -154,7 +154,7 @@ TEST(Blend, StageOnAnExactCircleKeepsEveryVertex) {
 // the blend is REF's and that fit pulls its neighbourhood.
 TEST(Blend, CleanSamplesTakeNoProjectionOntoAFitThatIsNotExact) {
   using namespace fitconnect::detail;
-  const std::uint32_t n = 41, middle = 20;
+  const std::uint32_t n = 35, middle = 17;  // 35 points: not a grown fit (8 x 3 + 16 = 40)
   std::vector<Point> pts(n);
   for (std::uint32_t i = 0; i < n; ++i) {
     const double x = -1.0 + 2.0 * i / (n - 1);
@@ -179,6 +179,7 @@ TEST(Blend, CleanSamplesTakeNoProjectionOntoAFitThatIsNotExact) {
   });
   fit[middle] = make_fit(pts, middle, all);
   ASSERT_TRUE(fit[middle].conforming);
+  ASSERT_FALSE(grown_fit(state, links, fit, middle));
 
   const auto plain = blend_positions(pts, state, links, fit);
   const std::vector<std::uint8_t> none(n, 0), every(n, 1);

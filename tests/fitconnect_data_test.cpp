@@ -306,6 +306,46 @@ TEST(SharedData, OutlierRemovalNeverChangesTheCurves) {
   EXPECT_GE(files, 25u);
 }
 
+// Local blending (Options::local_blend) leaves out the fits of ends grown over the bends of an
+// open curve: it decides nothing (the same curves and counters everywhere), and of the shared
+// files only the noise-free sine of Fig. 14a moves, back onto its samples.
+TEST(SharedData, LocalBlendingMovesOnlyTheNoiseFreeSineOntoItsSamples) {
+  if (!fs::exists(kData / "paper")) GTEST_SKIP() << "shared data not found at " << kData.string();
+  Options ref;
+  ref.local_blend = false;
+  std::set<std::string> moved;
+  double sine_local = -1.0, sine_ref = -1.0;
+  for (const char* dir : {"paper", "synthetic"}) {
+    for (const auto& entry : fs::directory_iterator(kData / dir)) {
+      if (entry.path().extension() != ".txt") continue;
+      const auto pts = load(entry.path(), std::string(dir) == "paper");
+      const Result r = reconstruct(pts), r_ref = reconstruct(pts, ref);
+      const std::string name = entry.path().filename().string();
+      EXPECT_EQ(r.stats.passes, r_ref.stats.passes) << name;
+      ASSERT_EQ(r.curves.size(), r_ref.curves.size()) << name;
+      auto mean_off_samples = [&](const Result& res) {
+        double sum = 0.0;
+        std::size_t count = 0;
+        for (const Curve& c : res.curves)
+          for (std::size_t j = 0; j < c.indices.size(); ++j, ++count)
+            sum += std::hypot(c.points[j].x - pts[c.indices[j]].x, c.points[j].y - pts[c.indices[j]].y);
+        return sum / static_cast<double>(std::max<std::size_t>(count, 1));
+      };
+      for (std::size_t c = 0; c < r.curves.size(); ++c) {
+        EXPECT_EQ(r.curves[c].indices, r_ref.curves[c].indices) << name << " curve " << c;
+        if (r.curves[c].points != r_ref.curves[c].points) moved.insert(name);
+      }
+      if (name == "fig14a_features_0.txt") {
+        sine_local = mean_off_samples(r);
+        sine_ref = mean_off_samples(r_ref);
+      }
+    }
+  }
+  EXPECT_EQ(moved, (std::set<std::string>{"fig14a_features_0.txt"}));
+  EXPECT_LT(sine_local, 0.002);  // the sine's final amplitude is 0.1
+  EXPECT_GT(sine_ref, 0.005);
+}
+
 // Every shared file is one tile, where the second core makes the fits of 16 points and more
 // ahead of the visits (PassFits): results are bit for bit those of one thread, fits and noise
 // of every sample included.

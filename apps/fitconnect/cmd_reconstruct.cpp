@@ -341,11 +341,12 @@ Action add_reconstruct_command(CLI::App& app) {
   sub->add_flag("--ref-blend", args->ref_blend,
                "Blend every vertex with every fit that covers it, as the authors' program does, "
                "instead of leaving out the fits of curve points that grew far past their "
-               "neighbours' (more than 8 times their curve partners' fits + 32 points: open ends "
+               "neighbours' (more than 8 times their curve partners' fits + 16 points: open ends "
                "grown over the bends of an open curve) and, on noise-free stretches, fits that "
-               "are not exact. For comparisons with REF; the same result on the paper's data, "
-               "but open curves are flattened towards those fits (a sine of 500 samples with "
-               "noise 0.002: RMS error 0.0135 against its truth instead of 0.0007).");
+               "are not exact. For comparisons with REF; the same result on the paper's data but "
+               "its noise-free sine (fig14a_features_0, whose vertices then move off their "
+               "samples), and open curves are flattened towards those fits (a sine of 500 samples "
+               "with noise 0.002: RMS error 0.0135 against its truth instead of 0.0007).");
   sub->add_option("--schedule", args->schedule,
                   "Visit order of the FitConnect loop: tiled (the default: REF's passes, made "
                   "tile by tile over spatial tiles of up to 8,192 points; the same result as "

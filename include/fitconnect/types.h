@@ -100,11 +100,12 @@ struct Options {
   bool spare_clean_curves = true;
   /// Blend with local fits only (docs/algorithm.md "Local blending"): a vertex takes no
   /// projection onto the fit of a curve point that grew far past its curve neighbours' fits
-  /// (more than 8 times the larger of its CURVE partners' fits + 32 points: an open end that grew
+  /// (more than 8 times the larger of its CURVE partners' fits + 16 points: an open end that grew
   /// over the bends and was then linked), and on a noise-free stretch of curve none onto a fit
   /// that is not exact. REF blends with every fit, and such a fit, spanning several bends of an
   /// open curve, pulls every vertex it covers towards it (a sine of 500 samples with noise 0.002:
-  /// RMS error 0.0135 against its truth, 0.0007 with this rule). No shared data file changes.
+  /// RMS error 0.0135 against its truth, 0.0007 with this rule). Of the shared data files only
+  /// the noise-free sine fig14a_features_0 changes: its vertices stay on their samples.
   /// false: REF's blending (for comparison).
   bool local_blend = true;
   /// Called now and then with the fraction of samples settled (0..1), from the calling thread;

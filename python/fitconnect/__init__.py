@@ -182,11 +182,12 @@ def reconstruct(
             T of 1,800 samples keeps 706 of them instead of 1,645).
         ref_blend: blend every vertex with every fit that covers it, as the authors' program
             does, instead of leaving out the fits of curve points that grew far past their
-            neighbours' (more than 8 times their curve partners' fits + 32 points: open ends
+            neighbours' (more than 8 times their curve partners' fits + 16 points: open ends
             grown over the bends of an open curve) and, on noise-free stretches, fits that are
-            not exact. For comparisons with REF: the same result on the paper's data, but open
-            curves are flattened towards those fits (a sine of 500 samples with noise 0.002: RMS
-            error 0.0135 against its truth instead of 0.0007).
+            not exact. For comparisons with REF: the same result on the paper's data but its
+            noise-free sine (fig14a_features_0, whose vertices then move off their samples), and
+            open curves are flattened towards those fits (a sine of 500 samples with noise 0.002:
+            RMS error 0.0135 against its truth instead of 0.0007).
         schedule: the visit order of the FitConnect loop. ``"tiled"`` (the default) makes REF's
             passes tile by tile over spatial tiles of up to 8,192 points: the same result as
             ``"reference"`` on inputs of up to 8,192 points; on larger ones the tiles are first

@@ -63,7 +63,7 @@ bool grown_fit(const std::vector<State>& state, const Links& links, const std::v
   std::size_t feature = 0;
   for (std::uint32_t t : links[i])
     if (t != kNone && state[t] == State::curve && fit[t].exists()) feature = std::max(feature, fit[t].size());
-  return feature > 0 && fit[i].size() > kGrowthFactor * feature + kGrowthSlack;
+  return feature > 0 && fit[i].size() > kGrowthFactor * feature + kGrownFitSlack;
 }
 
 std::vector<Point> blend_positions(std::span<const Point> pts, const std::vector<State>& state,

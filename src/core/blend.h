@@ -43,9 +43,15 @@ std::vector<std::uint8_t> clean_samples(std::span<const Point> points, const std
                                         const std::vector<PointFit>& fit, unsigned threads,
                                         const std::function<bool(std::uint32_t)>& is_clean);
 
+/// grown_fit()'s slack: half local exhaustion's kGrowthSlack. With 32, the ends of the paper's
+/// noise-free sine (fig14a_features_0, 50 samples: fits of all 50 beside partners' fits of 3)
+/// stayed under the bound and flattened it; 16 changes nothing else measured (the paper's other
+/// 28 files, 124 noisy samplings of the shared drawings; docs/algorithm.md "Local blending").
+inline constexpr std::size_t kGrownFitSlack = 16;
+
 /// A CURVE point's fit that grew far past its curve neighbours': more than kGrowthFactor times
-/// the larger of its CURVE partners' fits plus kGrowthSlack points (the bound at which a pending
-/// point stops growing, connect.h): an open end grown that far and then linked (D1).
+/// the larger of its CURVE partners' fits plus kGrownFitSlack points (kGrowthFactor is the factor
+/// at which a pending point stops growing, connect.h): an open end grown that far, then linked.
 bool grown_fit(const std::vector<State>& state, const Links& links, const std::vector<PointFit>& fit,
                std::uint32_t i);
 
