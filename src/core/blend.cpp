@@ -71,28 +71,26 @@ std::vector<Point> blend_positions(std::span<const Point> pts, const std::vector
                                    unsigned threads, std::span<const std::uint32_t> sum_order,
                                    bool local, std::span<const std::uint8_t> clean) {
   const std::size_t n = pts.size();
-  // 0. Local blending: 1 marks an owner no sample takes a projection from, 2 one that only the
-  // samples on noise-free stretches take none from (an inexact fit with a clean sample in reach).
+  // 0. Local blending. A grown owner gives no projection at all (tested where it is used, below);
+  // of the inexact fits with a clean sample in reach, 1 marks one no sample takes a projection
+  // from (its owner is clean too), 2 one that only the clean samples take none from.
+  const bool clean_rule = local && !clean.empty();
   std::vector<char> skipped;
-  if (local) {
+  if (clean_rule) {
     skipped = large_vector<char>(n, char{0});
     parallel_for(n, threads, [&](std::size_t begin, std::size_t end) {
       for (auto i = static_cast<std::uint32_t>(begin); i < end; ++i) {
         if (state[i] != State::curve || !fit[i].exists()) continue;
-        if (grown_fit(state, links, fit, i)) {
-          skipped[i] = 1;
-          continue;
-        }
-        if (clean.empty()) continue;
         bool covers_clean = clean[i] != 0;
         for (std::uint32_t k : fit[i].side.all()) covers_clean |= clean[k] != 0;
         if (covers_clean && !exact_fit(pts, fit[i], i)) skipped[i] = clean[i] ? 1 : 2;
       }
     });
   }
-  // Whether owner i's projection counts for sample k.
+  const auto grown = [&](std::uint32_t i) { return local && grown_fit(state, links, fit, i); };
+  // Whether owner i's projection counts for sample k (i not grown).
   const auto takes = [&](std::uint32_t k, std::uint32_t i) {
-    return skipped.empty() || skipped[i] == 0 || (skipped[i] == 2 && !clean[k]);
+    return !clean_rule || skipped[i] == 0 || (skipped[i] == 2 && !clean[k]);
   };
   std::vector<Point> sum = large_vector<Point>(n, Point{0.0, 0.0});
   std::vector<double> weight = large_vector<double>(n, 0.0);
@@ -102,7 +100,7 @@ std::vector<Point> blend_positions(std::span<const Point> pts, const std::vector
     for (auto k = static_cast<std::uint32_t>(begin); k < end; ++k) {
       if (fixed_by_corner(state, links, k)) {
         frozen[k] = 1;
-      } else if (state[k] == State::curve && fit[k].exists() && takes(k, k)) {
+      } else if (state[k] == State::curve && fit[k].exists() && !grown(k) && takes(k, k)) {
         sum[k] = fit[k].circle.project(pts[k]);
         weight[k] = 1.0;
       }
@@ -122,7 +120,7 @@ std::vector<Point> blend_positions(std::span<const Point> pts, const std::vector
   parallel_for(n, threads, [&](std::size_t begin, std::size_t end) {
     for (std::size_t ii = begin; ii < end; ++ii) {
       const auto i = static_cast<std::uint32_t>(ii);
-      if (offset[i + 1] == offset[i]) continue;
+      if (offset[i + 1] == offset[i] || grown(i)) continue;
       const PointFit& fi = fit[i];
       const CircleFit& gi = fi.circle;
       if (fi.side[0].empty() || fi.side[1].empty()) continue;
