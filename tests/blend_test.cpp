@@ -148,92 +148,83 @@ TEST(Blend, StageOnAnExactCircleKeepsEveryVertex) {
   }
 }
 
-// A noise-free open curve whose middle vertex holds a fit grown over several bends (an open end
-// that grew and was then linked): with the samples flagged clean, no vertex takes a projection
-// onto that fit, and every vertex stays on its sample; unflagged (or all flags 0: noisy input),
-// the blend is REF's and that fit pulls its neighbourhood.
-TEST(Blend, CleanSamplesTakeNoProjectionOntoAFitThatIsNotExact) {
+// An open chain of n samples of y = 0.1 sin(frequency x), x in [-1, 1], linked in order, the ends
+// TERMINUS: every fit made of a sample and its two chain neighbours (exact), but the sample
+// `wide`'s of the whole chain (a fit grown over the bends, as an open end's that was then linked).
+struct SineChain {
+  std::vector<Point> pts;
+  std::vector<fitconnect::detail::State> state;
+  fitconnect::detail::Links links;
+  std::vector<fitconnect::detail::PointFit> fit;
+};
+
+SineChain sine_chain(std::uint32_t n, double frequency, std::uint32_t wide) {
   using namespace fitconnect::detail;
-  const std::uint32_t n = 35, middle = 17;  // 35 points: not a grown fit (8 x 3 + 16 = 40)
-  std::vector<Point> pts(n);
+  SineChain c{std::vector<Point>(n), std::vector<State>(n, State::curve), Links(n, {kNone, kNone}),
+              std::vector<PointFit>(n)};
   for (std::uint32_t i = 0; i < n; ++i) {
     const double x = -1.0 + 2.0 * i / (n - 1);
-    pts[i] = {x, 0.1 * std::sin(5.0 * x)};
+    c.pts[i] = {x, 0.1 * std::sin(frequency * x)};
   }
-  std::vector<State> state(n, State::curve);
-  Links links(n, {kNone, kNone});
-  std::vector<PointFit> fit(n);
+  c.state[0] = c.state[n - 1] = State::terminus;
   for (std::uint32_t i = 0; i < n; ++i) {
-    links[i] = {i > 0 ? i - 1 : kNone, i + 1 < n ? i + 1 : kNone};
-    // Three points (exact) on each fit; the two ends fit their two inner neighbours.
-    fit[i] = make_fit(pts, i, i == 0       ? std::vector<std::uint32_t>{1, 2}
-                              : i + 1 == n ? std::vector<std::uint32_t>{n - 2, n - 3}
-                                           : std::vector<std::uint32_t>{i - 1, i + 1});
+    c.links[i] = {i > 0 ? i - 1 : kNone, i + 1 < n ? i + 1 : kNone};
+    c.fit[i] = make_fit(c.pts, i, i == 0       ? std::vector<std::uint32_t>{1, 2}
+                                  : i + 1 == n ? std::vector<std::uint32_t>{n - 2, n - 3}
+                                               : std::vector<std::uint32_t>{i - 1, i + 1});
   }
-  state[0] = state[n - 1] = State::terminus;
-  std::vector<std::uint32_t> all;  // the middle vertex's neighbours by distance (the whole curve)
+  std::vector<std::uint32_t> all;  // K(wide): the whole chain by distance
   for (std::uint32_t i = 0; i < n; ++i)
-    if (i != middle) all.push_back(i);
+    if (i != wide) all.push_back(i);
   std::sort(all.begin(), all.end(), [&](auto a, auto b) {
-    return squared_distance(pts[a], pts[middle]) < squared_distance(pts[b], pts[middle]);
+    return squared_distance(c.pts[a], c.pts[wide]) < squared_distance(c.pts[b], c.pts[wide]);
   });
-  fit[middle] = make_fit(pts, middle, all);
-  ASSERT_TRUE(fit[middle].conforming);
-  ASSERT_FALSE(grown_fit(state, links, fit, middle));
+  c.fit[wide] = make_fit(c.pts, wide, all);
+  return c;
+}
 
-  const auto plain = blend_positions(pts, state, links, fit);
+// A noise-free open curve whose middle vertex holds a fit of all 35 samples, not a grown fit (8
+// times its partners' 3 + 16 = 40): with the samples flagged clean, no vertex takes a projection
+// onto that fit, which is not exact, and every vertex stays on its sample; unflagged (or all flags
+// 0: noisy input), the blend is REF's and that fit pulls its neighbourhood.
+TEST(Blend, CleanSamplesTakeNoProjectionOntoAFitThatIsNotExact) {
+  using namespace fitconnect::detail;
+  const std::uint32_t n = 35, middle = 17;
+  const SineChain c = sine_chain(n, 5.0, middle);
+  ASSERT_TRUE(c.fit[middle].conforming);
+  ASSERT_FALSE(grown_fit(c.state, c.links, c.fit, middle));
+  const auto plain = blend_positions(c.pts, c.state, c.links, c.fit);
   const std::vector<std::uint8_t> none(n, 0), every(n, 1);
-  const auto unflagged = blend_positions(pts, state, links, fit, 1, {}, true, none);
-  const auto flagged = blend_positions(pts, state, links, fit, 2, {}, true, every);
+  const auto unflagged = blend_positions(c.pts, c.state, c.links, c.fit, 1, {}, true, none);
+  const auto flagged = blend_positions(c.pts, c.state, c.links, c.fit, 2, {}, true, every);
   double pulled = 0.0;
   for (std::uint32_t i = 0; i < n; ++i) {
     EXPECT_EQ(unflagged[i].x, plain[i].x) << "sample " << i;
     EXPECT_EQ(unflagged[i].y, plain[i].y) << "sample " << i;
-    pulled = std::max(pulled, distance(plain[i], pts[i]));
-    EXPECT_NEAR(flagged[i].x, pts[i].x, 1e-12) << "sample " << i;
-    EXPECT_NEAR(flagged[i].y, pts[i].y, 1e-12) << "sample " << i;
+    pulled = std::max(pulled, distance(plain[i], c.pts[i]));
+    EXPECT_NEAR(flagged[i].x, c.pts[i].x, 1e-12) << "sample " << i;
+    EXPECT_NEAR(flagged[i].y, c.pts[i].y, 1e-12) << "sample " << i;
   }
   EXPECT_GT(pulled, 1e-3);  // REF's blend does move them
 }
 
-// An open curve whose end's partner holds a fit of the whole curve (an end grown over the bends,
-// then linked): more than 8 times its CURVE partners' 3-point fits + 32, so local blending takes
-// no projection from it; REF's does, and moves the vertices it covers.
+// The same with 101 samples: the middle vertex's fit of the whole chain is a grown fit (more
+// than 8 times its CURVE partners' 3-point fits + 16), and local blending takes no projection
+// from it even where no sample is flagged clean; REF's does, and moves the vertices it covers.
 TEST(Blend, NoVertexTakesAProjectionOntoAGrownFit) {
   using namespace fitconnect::detail;
   const std::uint32_t n = 101, grown = 50;
-  std::vector<Point> pts(n);
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const double x = -1.0 + 2.0 * i / (n - 1);
-    pts[i] = {x, 0.1 * std::sin(8.0 * x)};
-  }
-  std::vector<State> state(n, State::curve);
-  state[0] = state[n - 1] = State::terminus;
-  Links links(n, {kNone, kNone});
-  std::vector<PointFit> fit(n);
-  for (std::uint32_t i = 0; i < n; ++i) {
-    links[i] = {i > 0 ? i - 1 : kNone, i + 1 < n ? i + 1 : kNone};
-    fit[i] = make_fit(pts, i, i == 0       ? std::vector<std::uint32_t>{1, 2}
-                              : i + 1 == n ? std::vector<std::uint32_t>{n - 2, n - 3}
-                                           : std::vector<std::uint32_t>{i - 1, i + 1});
-  }
-  std::vector<std::uint32_t> all;
-  for (std::uint32_t i = 0; i < n; ++i)
-    if (i != grown) all.push_back(i);
-  std::sort(all.begin(), all.end(), [&](auto a, auto b) {
-    return squared_distance(pts[a], pts[grown]) < squared_distance(pts[b], pts[grown]);
-  });
-  fit[grown] = make_fit(pts, grown, all);
-  ASSERT_TRUE(fit[grown].conforming);
-  EXPECT_TRUE(grown_fit(state, links, fit, grown));
-  EXPECT_FALSE(grown_fit(state, links, fit, grown + 1));
-  const auto ref = blend_positions(pts, state, links, fit, 1);
-  const auto local = blend_positions(pts, state, links, fit, 2, {}, true);
+  const SineChain c = sine_chain(n, 8.0, grown);
+  ASSERT_TRUE(c.fit[grown].conforming);
+  EXPECT_TRUE(grown_fit(c.state, c.links, c.fit, grown));
+  EXPECT_FALSE(grown_fit(c.state, c.links, c.fit, grown + 1));
+  const auto ref = blend_positions(c.pts, c.state, c.links, c.fit, 1);
+  const auto local = blend_positions(c.pts, c.state, c.links, c.fit, 2, {}, true);
   double pulled = 0.0;
   for (std::uint32_t i = 0; i < n; ++i) {
-    pulled = std::max(pulled, distance(ref[i], pts[i]));
-    EXPECT_NEAR(local[i].x, pts[i].x, 1e-12) << "sample " << i;
-    EXPECT_NEAR(local[i].y, pts[i].y, 1e-12) << "sample " << i;
+    pulled = std::max(pulled, distance(ref[i], c.pts[i]));
+    EXPECT_NEAR(local[i].x, c.pts[i].x, 1e-12) << "sample " << i;
+    EXPECT_NEAR(local[i].y, c.pts[i].y, 1e-12) << "sample " << i;
   }
   EXPECT_GT(pulled, 1e-3);
 }
