@@ -136,9 +136,6 @@ Connection run_fitconnect(const NeighborIndex& index, const SpatialOrder& order,
   for (const GrowingNeighbors& k : st.knn)
     stats.largest_neighbourhood = std::max<std::uint64_t>(stats.largest_neighbourhood, k.size());
   stats.pass_cap_hit = st.pending->cap_hit() || tile_phase.cap_hit;
-  // Towards the output. The neighbour lists and R(q) are done with: free them
-  // first, so that the blending's and the output's arrays can reuse their memory (at 10^6
-  // samples each megabyte first touched costs milliseconds, docs/performance.md).
   // Which samples lie on noise-free stretches of curve, for the blending (needs K(p)'s cache).
   // Asked only where the loop met a clean fit or neighbourhood: noisy inputs have none.
   std::vector<std::uint8_t> clean;
@@ -148,6 +145,9 @@ Connection run_fitconnect(const NeighborIndex& index, const SpatialOrder& order,
       return !st.local_clean.empty() && st.local_clean[k] != 0 ? st.local_clean[k] == 2
                                                                 : clean_neighbourhood(st.index, k, st.knn[k]);
     });
+  // Towards the output. The neighbour lists and R(q) are done with: free them
+  // first, so that the blending's and the output's arrays can reuse their memory (at 10^6
+  // samples each megabyte first touched costs milliseconds, docs/performance.md).
   std::vector<GrowingNeighbors>().swap(st.knn);
   std::vector<std::uint32_t>().swap(st.prefetched);
   st.referrers = ReferrerLists(0);
