@@ -28,13 +28,6 @@ Point own_normal(std::span<const Point> pts, const PointFit& f, std::uint32_t k)
   return f.circle.normal_at(pts[k]);
 }
 
-/// Every fitted point of f (p included) lies within kCleanFitResidual times its reach of the fit.
-bool exact_fit(std::span<const Point> pts, const PointFit& f, std::uint32_t p) {
-  if (f.last_neighbour == static_cast<std::uint32_t>(-1)) return false;
-  const double band = kCleanFitResidual * distance(pts[p], pts[f.last_neighbour]);
-  return !residuals_above(f, pts, p, band, 1);
-}
-
 }  // namespace
 
 std::vector<std::uint8_t> clean_samples(std::span<const Point> pts, const std::vector<State>& state,
@@ -44,7 +37,7 @@ std::vector<std::uint8_t> clean_samples(std::span<const Point> pts, const std::v
   std::vector<std::uint8_t> asked = large_vector<std::uint8_t>(n, std::uint8_t{0});
   parallel_for(n, threads, [&](std::size_t begin, std::size_t end) {
     for (auto i = static_cast<std::uint32_t>(begin); i < end; ++i)
-      if (state[i] == State::curve && fit[i].exists() && !exact_fit(pts, fit[i], i)) asked[i] = 2;
+      if (state[i] == State::curve && fit[i].exists() && !is_exact_fit(fit[i], pts, i)) asked[i] = 2;
   });
   // The samples of the inexact fits (one thread: writes to shared bytes; such fits are few).
   for (std::uint32_t i = 0; i < n; ++i)
@@ -83,7 +76,7 @@ std::vector<Point> blend_positions(std::span<const Point> pts, const std::vector
         if (state[i] != State::curve || !fit[i].exists()) continue;
         bool covers_clean = clean[i] != 0;
         for (std::uint32_t k : fit[i].side.all()) covers_clean |= clean[k] != 0;
-        if (covers_clean && !exact_fit(pts, fit[i], i)) skipped[i] = clean[i] ? 1 : 2;
+        if (covers_clean && !is_exact_fit(fit[i], pts, i)) skipped[i] = clean[i] ? 1 : 2;
       }
     });
   }

@@ -372,13 +372,16 @@ bool residuals_above(const PointFit& fit, std::span<const Point> points, std::ui
   return count >= enough;
 }
 
-bool is_clean_fit(const PointFit& fit, std::span<const Point> points, std::uint32_t p) {
-  if (!fit.exists() || fit.size() < kCleanFitMinSize || fit.last_neighbour == static_cast<std::uint32_t>(-1))
-    return false;
-  // Clean when not one fitted point lies off the band (the test stops at the first that does, so
+bool is_exact_fit(const PointFit& fit, std::span<const Point> points, std::uint32_t p) {
+  if (!fit.exists() || fit.last_neighbour == static_cast<std::uint32_t>(-1)) return false;
+  // Exact when not one fitted point lies off the band (the test stops at the first that does, so
   // a noisy fit costs a point or two).
   const double band = kCleanFitResidual * distance(points[p], points[fit.last_neighbour]);
   return !residuals_above(fit, points, p, band, 1);
+}
+
+bool is_clean_fit(const PointFit& fit, std::span<const Point> points, std::uint32_t p) {
+  return fit.size() >= kCleanFitMinSize && is_exact_fit(fit, points, p);
 }
 
 void order_sides(PointFit& fit, std::span<const Point> points, std::uint32_t p) {

@@ -115,6 +115,10 @@ inline constexpr double kCleanFitResidual = 1e-3;
 bool residuals_above(const PointFit& fit, std::span<const Point> points, std::uint32_t p, double t,
                      std::size_t enough);
 
+/// \brief Whether no fitted point of p's fit (p included) lies farther from its circle or line
+/// than kCleanFitResidual times its reach, whatever its size (three points always do).
+bool is_exact_fit(const PointFit& fit, std::span<const Point> points, std::uint32_t p);
+
 /// \brief Whether p's fit is clean (Options::spare_clean_curves): it holds kCleanFitMinSize points
 /// or more and none (p included) lies farther from its circle or line than kCleanFitResidual
 /// times its reach (the distance from p to its farthest fitted neighbour, fit.last_neighbour): a
