@@ -183,6 +183,21 @@ SineChain sine_chain(std::uint32_t n, double frequency, std::uint32_t wide) {
   return c;
 }
 
+// Every blended position within 1e-12 of its sample, coordinate by coordinate.
+void expect_on_samples(const std::vector<Point>& out, const std::vector<Point>& pts) {
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    EXPECT_NEAR(out[i].x, pts[i].x, 1e-12) << "sample " << i;
+    EXPECT_NEAR(out[i].y, pts[i].y, 1e-12) << "sample " << i;
+  }
+}
+
+// The largest distance of a blended position from its sample.
+double farthest_move(const std::vector<Point>& out, const std::vector<Point>& pts) {
+  double d = 0.0;
+  for (std::size_t i = 0; i < pts.size(); ++i) d = std::max(d, fitconnect::detail::distance(out[i], pts[i]));
+  return d;
+}
+
 // A noise-free open curve whose middle vertex holds a fit of all 35 samples, not a grown fit (8
 // times its partners' 3 + 16 = 40): with the samples flagged clean, no vertex takes a projection
 // onto that fit, which is not exact, and every vertex stays on its sample; unflagged (or all flags
@@ -197,15 +212,12 @@ TEST(Blend, CleanSamplesTakeNoProjectionOntoAFitThatIsNotExact) {
   const std::vector<std::uint8_t> none(n, 0), every(n, 1);
   const auto unflagged = blend_positions(c.pts, c.state, c.links, c.fit, 1, {}, true, none);
   const auto flagged = blend_positions(c.pts, c.state, c.links, c.fit, 2, {}, true, every);
-  double pulled = 0.0;
   for (std::uint32_t i = 0; i < n; ++i) {
     EXPECT_EQ(unflagged[i].x, plain[i].x) << "sample " << i;
     EXPECT_EQ(unflagged[i].y, plain[i].y) << "sample " << i;
-    pulled = std::max(pulled, distance(plain[i], c.pts[i]));
-    EXPECT_NEAR(flagged[i].x, c.pts[i].x, 1e-12) << "sample " << i;
-    EXPECT_NEAR(flagged[i].y, c.pts[i].y, 1e-12) << "sample " << i;
   }
-  EXPECT_GT(pulled, 1e-3);  // REF's blend does move them
+  expect_on_samples(flagged, c.pts);
+  EXPECT_GT(farthest_move(plain, c.pts), 1e-3);  // REF's blend does move them
 }
 
 // The same with 101 samples: the middle vertex's fit of the whole chain is a grown fit (more
@@ -220,13 +232,8 @@ TEST(Blend, NoVertexTakesAProjectionOntoAGrownFit) {
   EXPECT_FALSE(grown_fit(c.state, c.links, c.fit, grown + 1));
   const auto ref = blend_positions(c.pts, c.state, c.links, c.fit, 1);
   const auto local = blend_positions(c.pts, c.state, c.links, c.fit, 2, {}, true);
-  double pulled = 0.0;
-  for (std::uint32_t i = 0; i < n; ++i) {
-    pulled = std::max(pulled, distance(ref[i], c.pts[i]));
-    EXPECT_NEAR(local[i].x, c.pts[i].x, 1e-12) << "sample " << i;
-    EXPECT_NEAR(local[i].y, c.pts[i].y, 1e-12) << "sample " << i;
-  }
-  EXPECT_GT(pulled, 1e-3);
+  expect_on_samples(local, c.pts);
+  EXPECT_GT(farthest_move(ref, c.pts), 1e-3);  // REF's blend does move them
 }
 
 // reconstruct() blends in its spatial numbering and passes the work set's order as sum_order: the
