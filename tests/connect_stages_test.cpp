@@ -539,6 +539,36 @@ TEST(ChainWalk, StopsWhenLeavingTheSideList) {
   EXPECT_TRUE(chain(st, 0, 0, side).empty());
 }
 
+// ends_smooth_chain() (features.h): the end of a chain of samples along an arc (a Bézier-like
+// spiral, not a circle: r = 1 + 0.2 t) continues it; an end off the arc, an end whose link is
+// much longer than the chain's, a zigzag chain and a chain too short to judge do not.
+TEST(SmoothChainEnd, TheEndOfAnArcContinuesItAnOutlierOrAZigzagDoesNot) {
+  auto arc = [](double t) { return Point{(1 + 0.2 * t) * std::cos(t), (1 + 0.2 * t) * std::sin(t)}; };
+  const double h = 0.08;  // spacing: ε-like, 8 % of the radius
+  std::vector<Point> pts;
+  for (int i = 0; i < 7; ++i) pts.push_back(arc(h * i));  // 0 is the end; 1..6 its chain
+  pts.push_back(arc(-h) + Point{0.3 * h, 0.0});            // 7: off the arc by 30 % of a link
+  pts.push_back(arc(-5 * h));                              // 8: on the arc, 5 links away
+  for (int i = 0; i < 7; ++i)                              // 9..15: a zigzag chain
+    pts.push_back(Point{3.0 + h * i, (i % 2 ? 0.3 : -0.3) * h});
+  NeighborIndex index(pts);
+  auto chained = [&](std::vector<std::uint32_t> run) {
+    ConnectState st(index, make_schedule(Schedule::reference, pts.size(), 10));
+    for (std::size_t i = 0; i + 1 < run.size(); ++i) st.link(run[i], 1, run[i + 1], 0);
+    return ends_smooth_chain(st, run[0]);
+  };
+  EXPECT_TRUE(chained({0, 1, 2, 3, 4, 5}));
+  EXPECT_TRUE(chained({0, 1, 2, 3, 4, 5, 6}));
+  EXPECT_FALSE(chained({7, 0, 1, 2, 3, 4}));  // off the arc
+  EXPECT_FALSE(chained({8, 0, 1, 2, 3, 4}));  // on the arc, but its link is 5 of the chain's
+  EXPECT_FALSE(chained({0, 1, 2, 3, 4}));     // four samples beyond the end: too short to judge
+  EXPECT_FALSE(chained({9, 10, 11, 12, 13, 14, 15}));
+  // The same chain judged from its middle: p has two links, it is no end.
+  ConnectState st(index, make_schedule(Schedule::reference, pts.size(), 10));
+  for (std::uint32_t i = 0; i + 1 < 7; ++i) st.link(i, 1, i + 1, 0);
+  EXPECT_FALSE(ends_smooth_chain(st, 1));
+}
+
 // unblock_open_end() (features.h) on a hand-made state: an open end p on a noisy arc of radius 10,
 // linked on its L0 side; on its free side a closed loop of four curve points and, beyond it, a
 // terminus whose own fit does not reach p.

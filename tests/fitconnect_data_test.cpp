@@ -13,6 +13,7 @@
 
 #include "fitconnect/fitconnect.h"
 #include "fitconnect/io.h"
+#include "fitconnect/metrics.h"
 #include "fitconnect/sample.h"
 #include "core/connect.h"
 #include "manifold_check.h"
@@ -436,6 +437,38 @@ TEST(SharedDrawings, NoiseFreeSamplingsOfF1SettleFarBelowThePassCap) {
     EXPECT_FALSE(r.stats.pass_cap_hit) << "seed " << seed;
     EXPECT_LT(r.stats.passes, 10000u) << "seed " << seed;
   }
+}
+
+// Noise-free ε-samplings of the shared drawing f3: its short strokes (14-60 samples) lie between
+// longer ones. The fit of a stroke's open end grows past the stroke, until the others beside it
+// are most of the fit and the end lies far outside it; as an outlier of its own fit it was
+// removed, its partner became the end, grew, and went too, until the stroke was gone (f3 at
+// ε = 0.3, seed 5: coverage 0.919, 4 of 6 strokes lost). The end of a smooth chain is a terminus
+// instead (ends_smooth_chain(), features.h).
+TEST(SharedDrawings, ShortStrokesOfF3KeepTheirSamples) {
+  REQUIRE_DATA(path, "svg/f3.svg");
+  ShapeSpec spec;
+  spec.kind = ShapeKind::svg;
+  spec.file = path;
+  const GroundTruth truth = make_shape(spec);
+  double total = 0.0;
+  std::size_t runs = 0;
+  for (double eps : {0.1, 0.3, 0.5}) {
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      SampleOptions sampling;
+      sampling.eps = eps;
+      sampling.seed = seed;
+      const auto pts = sample_truth(truth, sampling).points;
+      const Result r = reconstruct(pts);
+      ASSERT_EQ(check_manifold(r, pts.size()), "") << "eps " << eps << " seed " << seed;
+      const Evaluation e = evaluate(r, truth.curves);
+      EXPECT_GE(e.coverage, 0.98) << "eps " << eps << " seed " << seed;
+      EXPECT_GE(e.precision, 0.99) << "eps " << eps << " seed " << seed;
+      total += e.coverage;
+      ++runs;
+    }
+  }
+  EXPECT_GE(total / static_cast<double>(runs), 0.995);
 }
 
 }  // namespace

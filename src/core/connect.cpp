@@ -625,6 +625,16 @@ void visit(ConnectState& st, std::uint32_t p) {
   // that curve (F6) wherever it is not p's own chain; if not, p (an open end of a chain of
   // outliers, say) would grow on to the bound and settle as a curve of its own. It is removed.
   if (grew && st.remove_fit_outliers && st.fit[p].p_is_outlier) {
+    // Unless p is the end of a smooth chain whose fit grew past its curve (ends_smooth_chain()):
+    // the larger neighbourhood is inconsistent with the feature (§4.2), so p keeps its last
+    // fit and is a TERMINUS, as in rule E.
+    if (old == State::conforming && ends_smooth_chain(st, p)) {
+      st.fit[p] = std::move(previous);
+      st.set_state(p, State::terminus);
+      st.affected.insert(p);
+      propagate(st);  // I
+      return;
+    }
     if (st.degree(p) > 0) unlink_all(st, p);
     st.set_state(p, State::removed);
     st.affected.insert(p);

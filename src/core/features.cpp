@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -36,6 +37,26 @@ std::uint32_t terminus_candidate(const ConnectState& st, std::uint32_t p) {
   if (st.state[b] != State::curve || st.state[c] != State::curve) return kNone;
   if (st.side_in(p, b) != s || st.side_in(p, c) != s) return kNone;
   return a;
+}
+
+bool ends_smooth_chain(const ConnectState& st, std::uint32_t p) {
+  if (st.degree(p) != 1) return false;
+  std::array<std::uint32_t, kChainEndSamples + 1> run{};
+  run[0] = p;
+  run[1] = st.links[p][0] != kNone ? st.links[p][0] : st.links[p][1];
+  for (std::size_t j = 2; j < run.size(); ++j) {
+    run[j] = other_partner(st, run[j - 1], run[j - 2]);
+    if (run[j] == kNone) return false;  // a chain shorter than the test
+  }
+  double shortest = std::numeric_limits<double>::infinity(), longest_other = 0.0;
+  for (std::size_t j = 0; j + 1 < run.size(); ++j) {
+    const double link = distance(st.points[run[j]], st.points[run[j + 1]]);
+    shortest = std::min(shortest, link);
+    if (j > 0) longest_other = std::max(longest_other, link);
+  }
+  if (!(distance(st.points[p], st.points[run[1]]) <= kChainEndLinkRatio * longest_other)) return false;
+  const CircleFit circle = fit_circle(st.points, run);
+  return circle.valid && residuals(circle, st.points, run).max_abs <= kChainEndResidual * shortest;
 }
 
 bool terminus_by_inconsistency(ConnectState& st, std::uint32_t p, std::uint32_t partner,

@@ -38,6 +38,21 @@ inline constexpr double kNoisierEndFitFactor = 3.0;
 inline constexpr double kNoisierEndFitFloor = 0.05;
 inline constexpr std::size_t kNoisierEndFitMinOff = 4;
 
+/// Whether the linked open end p lies on the smooth continuation of its own chain: p and the next
+/// kChainEndSamples points along its links make a fit (§3) that none of them is farther from than
+/// kChainEndResidual times the shortest of their links, and p's own link is at most
+/// kChainEndLinkRatio times the longest of the others. visit() then makes an end that is an outlier
+/// of its grown fit a TERMINUS instead of removing it (a deviation from REF, docs/algorithm.md
+/// "Outliers of their own fit"): the fit of the end of a short curve grows past its curve, until
+/// the others beside it are most of the fit. An outlier linked to the end of a curve jumps off
+/// its arc or takes a link far longer than the curve's; a chain of outliers is no smooth arc.
+bool ends_smooth_chain(const ConnectState& st, std::uint32_t p);
+inline constexpr std::size_t kChainEndSamples = 5;
+/// On the noise-free line drawings (ε = 0.3 and 0.5) the ends' median is 0.008 and 446 of 456
+/// are below 0.05; on their noisy samplings 1 of 698 is.
+inline constexpr double kChainEndResidual = 0.05;
+inline constexpr double kChainEndLinkRatio = 3.0;
+
 /// Rules D1-D3 for a p whose K(p) already holds every other sample, or (`locally`) whose growth
 /// was stopped by the bound on growth (connect.cpp).
 void settle_exhausted(ConnectState& st, std::uint32_t p, bool locally = false);
