@@ -164,6 +164,7 @@ TEST(FitConnect, OpenEndsAndOutliersStopGrowingWithCurvesAsGoodAsREFs) {
     Options bounded, ref;
     bounded.denoise = ref.denoise = false;
     ref.bound_open_ends = false;
+    ref.spare_clean_curves = false;  // REF settles the spiral's ends only once K holds every sample
     const Result r = reconstruct(shuffled, bounded), r_ref = reconstruct(shuffled, ref);
     ASSERT_EQ(check_manifold(r, shuffled.size()), "") << "seed " << seed;
     ASSERT_EQ(check_manifold(r_ref, shuffled.size()), "") << "seed " << seed;
@@ -485,6 +486,67 @@ TEST(FitConnect, NoiseFreeOpenEndsSettleAtTheirFeatureBound) {
 // end settles at its feature bound. REF's end grew on until its fit conformed over the bends
 // (200 to 1,000 samples: 8 to 94 samples lost where it cut the curve), or to the whole input,
 // and blending then pulled the vertices towards that fit (precision 0.71 at 1,000 samples).
+// Two short noise-free strokes (12-20 samples over 144 degrees of a spiral arc, r = 0.12 + 0.05 t)
+// inside a circle of 400 samples, 0.3 either side of its centre. The end of a stroke is
+// NONCONFORMING (all its neighbours on one side) while its fit grows over the stroke; REF lets it
+// conform as soon as the fit reaches across the gap to the other stroke or the circle, link there
+// and cut its own stroke (F6), which F5 then removes: before settle_smooth_end() (features.h) the
+// strokes lost up to all of their samples or were joined by a long edge, in 100-900 passes.
+TEST(FitConnect, ShortNoiseFreeStrokesBesideOthersStayWholeAndApart) {
+  struct Case {
+    std::size_t n;
+    double open_deg;
+  };
+  for (const Case c : {Case{16, 0}, Case{16, 90}, Case{16, 180}, Case{12, 45}, Case{20, 135}}) {
+    std::vector<Point> pts = circle(400, 1.0);
+    for (double side : {-1.0, 1.0}) {
+      const double start = (c.open_deg + (side > 0 ? 90.0 : 0.0)) * std::numbers::pi / 180;
+      for (std::size_t i = 0; i < c.n; ++i) {
+        const double t = 0.8 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(c.n - 1);
+        const double r = 0.12 + 0.05 * t;
+        pts.push_back({0.3 * side + r * std::cos(start + t), r * std::sin(start + t)});
+      }
+    }
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      const auto order = shuffle_order(pts.size(), seed);
+      const Result r = run(shuffled(pts, seed));
+      const std::string at = "stroke of " + std::to_string(c.n) + " at " + std::to_string(c.open_deg) + ", seed " + std::to_string(seed);
+      ASSERT_EQ(check_manifold(r, pts.size()), "") << at;
+      EXPECT_TRUE(r.removed().empty()) << at;
+      ASSERT_EQ(r.curves.size(), 3u) << at;
+      for (const Curve& curve : r.curves) {
+        // Each curve is the circle or one stroke, whole.
+        std::set<std::size_t> groups;
+        for (std::uint32_t i : curve.indices)
+          groups.insert(order[i] < 400 ? 0 : order[i] < 400 + c.n ? 1 : 2);
+        ASSERT_EQ(groups.size(), 1u) << at;
+        const bool is_circle = *groups.begin() == 0;
+        EXPECT_EQ(curve.closed, is_circle) << at;
+        EXPECT_EQ(curve.indices.size(), is_circle ? 400u : c.n) << at;
+      }
+      EXPECT_LT(r.stats.passes, 20u) << at;
+    }
+  }
+}
+
+// The other side of settle_smooth_end(): the sample beside a gap in a noise-free curve's sampling
+// has all its nearest neighbours on one side too, but the curve goes on beyond the gap, on the
+// continuation of its fit. A circle of 200 samples with 8, 14 or 25 of them left out in a row
+// stays one closed curve. (A first version that asked only for nothing on the empty side within
+// 3 times the fifth neighbour broke the noise-free circle of 20,000 samples at random angles into
+// two open curves.)
+TEST(FitConnect, AGapInTheSamplingOfANoiseFreeCurveIsNoEnd) {
+  for (std::size_t gap : {8u, 14u, 25u}) {
+    const std::vector<Point> full = circle(200, 1.0);
+    const std::vector<Point> pts(full.begin() + static_cast<std::ptrdiff_t>(gap), full.end());
+    const Result r = run(shuffled(pts, gap));
+    ASSERT_EQ(check_manifold(r, pts.size()), "") << gap;
+    ASSERT_EQ(r.curves.size(), 1u) << gap;
+    EXPECT_TRUE(r.curves[0].closed) << gap;
+    EXPECT_EQ(r.curves[0].indices.size(), pts.size()) << gap;
+  }
+}
+
 TEST(FitConnect, NoiseFreeSineKeepsEverySampleWhereItIs) {
   ShapeSpec spec;
   spec.kind = ShapeKind::sine;
@@ -500,13 +562,15 @@ TEST(FitConnect, NoiseFreeSineKeepsEverySampleWhereItIs) {
     EXPECT_FALSE(r.curves[0].closed) << n;
     EXPECT_EQ(r.curves[0].indices.size(), n);
     EXPECT_LT(r.stats.passes, 200u) << n;
-    // Noise-free: every vertex stays on its sample (the spacing is 0.0023 at 1,000 samples).
+    // Noise-free: every vertex stays on its sample (the spacing is 0.0023 at 1,000 samples). The
+    // two end samples settle at once with fits of their 5 nearest (settle_smooth_end()), which
+    // blending projects them onto: up to 3.4e-6 at 300 samples, 0.03 % of the spacing.
     double moved = 0.0;
     for (std::size_t j = 0; j < r.curves[0].indices.size(); ++j) {
       const Point raw = pts[r.curves[0].indices[j]], out = r.curves[0].points[j];
       moved = std::max(moved, std::hypot(out.x - raw.x, out.y - raw.y));
     }
-    EXPECT_LT(moved, 1e-6) << n;
+    EXPECT_LT(moved, 1e-5) << n;
   }
 }
 

@@ -112,8 +112,9 @@ TEST(PassFits, SynchronousHandOverLeavesTheLoopUnchanged) {
     EXPECT_GT(ahead.carried, (ahead.used - std::min(ahead.used, first_visits)) * 8 / 10)
         << "of " << ahead.used << " fits taken";
     // Neighbourhoods that outgrow their cache get the fetch made with the guess (the caches
-    // double: a few per point; 23 on the spiral, over 1,000 on the noisy circles).
-    EXPECT_GT(ahead.adopted, 10u);
+    // double: a few per point; over 1,000 on the noisy circles, 4 on the spiral, whose ends
+    // settle at once since settle_smooth_end(), 23 before).
+    EXPECT_GE(ahead.adopted, 3u);
   }
 }
 

@@ -311,12 +311,13 @@ def test_ref_open_ends_reaches_the_core():
 def test_ref_open_ends_is_the_same_on_small_inputs_and_type_checked():
     # The bound on noisy open ends starts at 1,024 neighbours: a 300-point arc never reaches it,
     # so REF's rule gives the same curves (its ends grow to the whole input either way). The
-    # ends of the noise-free arc are clean and stop at 8 times their neighbours' fits plus 32,
-    # with the same curves in fewer passes.
+    # ends of the noise-free arc settle at once (an early D2, docs/algorithm.md "Ends of
+    # noise-free curves"; off with ref_purges), with the same curves in fewer passes than under
+    # REF's growth.
     t = np.linspace(0.0, 2.0, 300)
     points = np.column_stack([np.cos(t), np.sin(t)])
     ours = fitconnect.reconstruct(points)
-    ref = fitconnect.reconstruct(points, ref_open_ends=True)
+    ref = fitconnect.reconstruct(points, ref_open_ends=True, ref_purges=True)
     assert [c.indices.tolist() for c in ref.curves] == [c.indices.tolist() for c in ours.curves]
     assert ours.stats["passes"] < ref.stats["passes"]
     noisy = points + np.random.default_rng(3).uniform(-0.002, 0.002, points.shape)

@@ -658,6 +658,10 @@ void visit(ConnectState& st, std::uint32_t p) {
     st.set_state(p, State::removed);
     st.affected.insert(p);
   }
+  // D2 early, for the end of a noise-free curve (a deviation from REF, settle_smooth_end()). Not
+  // in the tile phase: what lies beyond p may be outside the tile.
+  if (grew && st.spare_clean_curves && !st.frontier && st.state[p] == State::nonconforming)
+    settle_smooth_end(st, p);
   if (st.state[p] == State::nonconforming) try_sharp_corner(st, p);  // H
   propagate(st);  // I
   // J. A failed larger fit keeps the last conforming fit and its links; K(p) keeps growing.

@@ -134,6 +134,49 @@ std::uint32_t one_sided_partner(const ConnectState& st, std::uint32_t p, int ne)
 
 }  // namespace
 
+namespace {
+
+/// The nearest sample beyond the end p, on the empty side of its tangent (`inward` points from p
+/// to its nearest neighbour), among its kSmoothEndSearch nearest; kNone if there is none.
+std::uint32_t nearest_beyond(const ConnectState& st, std::uint32_t p, Point inward) {
+  for (std::size_t m = 32;; m *= 2) {
+    const std::vector<std::uint32_t> near = st.index.nearest_others(p, m);
+    for (std::uint32_t q : near)
+      if (dot(st.points[q] - st.points[p], inward) < 0.0) return q;
+    if (near.size() < m || m >= kSmoothEndSearch) return kNone;
+  }
+}
+
+}  // namespace
+
+bool settle_smooth_end(ConnectState& st, std::uint32_t p) {
+  const PointFit& f = st.fit[p];
+  const GrowingNeighbors& knn = st.knn[p];
+  if (st.state[p] != State::nonconforming || st.degree(p) != 0 || f.side[0].empty() == f.side[1].empty() ||
+      knn.size() < kChainEndSamples)
+    return false;
+  const int ne = f.side[0].empty() ? 1 : 0;
+  const std::uint32_t y = one_sided_partner(st, p, ne);
+  if (y == kNone || st.side_in(y, p) != st.free_slot(y)) return false;
+  std::array<std::uint32_t, kChainEndSamples + 1> nearest{};
+  nearest[0] = p;
+  for (std::size_t j = 0; j < kChainEndSamples; ++j) nearest[j + 1] = knn[j];
+  const CircleFit circle = fit_circle(st.points, nearest);
+  const double spacing = distance(st.points[p], st.points[knn[0]]);
+  if (!circle.valid || !(residuals(circle, st.points, nearest).max_abs <= kSmoothEndResidual * spacing))
+    return false;
+  const std::uint32_t beyond = nearest_beyond(st, p, st.points[knn[0]] - st.points[p]);
+  if (beyond != kNone && !(std::abs(circle.residual(st.points[beyond])) >
+                           kSmoothEndOffArc * distance(st.points[p], st.points[beyond])))
+    return false;  // the curve goes on past a gap in its sampling
+  st.link(p, ne, y, st.free_slot(y));
+  st.set_state(y, State::curve);
+  st.set_state(p, State::terminus);
+  st.affected.insert(p);
+  st.affected.insert(y);
+  return true;
+}
+
 void settle_exhausted(ConnectState& st, std::uint32_t p, bool locally) {
   const PointFit& f = st.fit[p];
   if (st.state[p] == State::conforming && st.degree(p) == 1) {

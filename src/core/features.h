@@ -53,6 +53,25 @@ inline constexpr std::size_t kChainEndSamples = 5;
 inline constexpr double kChainEndResidual = 0.05;
 inline constexpr double kChainEndLinkRatio = 3.0;
 
+/// D2 early for the end of a noise-free curve (a deviation from REF, Options::spare_clean_curves,
+/// docs/algorithm.md "Ends of noise-free curves"): a NONCONFORMING p without links whose
+/// neighbours all lie on one side of its fit, whose kChainEndSamples nearest and itself make a
+/// fit none of them is farther from than kSmoothEndResidual times p's nearest-neighbour distance,
+/// and beyond which (on the empty side of the tangent at p) the nearest sample, if any within
+/// kSmoothEndSearch neighbours, lies off that fit's continuation by more than kSmoothEndOffArc
+/// times its distance (another curve, not a gap in the sampling of this one). p links to its D2
+/// partner now (the nearest unremoved point on the non-empty side, if that is an open end whose
+/// free slot faces p) and is a TERMINUS. REF waits until K(p) holds every other sample; the end of
+/// a short curve conforms long before, as soon as its fit reaches across the gap to the samples
+/// beyond, links there, and F6 cuts its own curve, which F5 then removes. Returns true if p
+/// settled.
+bool settle_smooth_end(ConnectState& st, std::uint32_t p);
+/// On the noise-free samplings of the shared drawings 312 of 402 such ends are below 0.02, on
+/// their noisy samplings 2 of 2,285 (0.05: 359 and 20).
+inline constexpr double kSmoothEndResidual = 0.02;
+inline constexpr double kSmoothEndOffArc = 0.1;
+inline constexpr std::size_t kSmoothEndSearch = 1024;
+
 /// Rules D1-D3 for a p whose K(p) already holds every other sample, or (`locally`) whose growth
 /// was stopped by the bound on growth (connect.cpp).
 void settle_exhausted(ConnectState& st, std::uint32_t p, bool locally = false);

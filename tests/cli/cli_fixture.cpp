@@ -90,8 +90,11 @@ void make(const fs::path& dir) {
   auto dup = test::circle(100);
   for (int i = 0; i < 10; ++i) dup.push_back(dup[static_cast<std::size_t>(i)]);
   write(dir / "duplicates.xy", xy_lines(dup));
-  // A noise-free T (tests/shapes.h): under REF's purges (--ref-purges) it needs 14,685 passes.
+  // A noise-free T (tests/shapes.h): under REF's purges (--ref-purges) it loses most samples.
   write(dir / "t_junction.xy", xy_lines(test::t_junction(1800, 1)));
+  // A larger one: under REF's growth of open ends (--ref-open-ends) the end at its junction
+  // grows one neighbour a pass, to more than 10,000 passes.
+  write(dir / "t_junction_large.xy", xy_lines(test::t_junction(10500, 1)));
   // Empty folders for the results of several inputs in one run.
   for (const char* folder : {"batch", "batch_skip", "batch_same"}) {
     fs::remove_all(dir / folder);
