@@ -413,6 +413,12 @@ bool is_clean_end(ConnectState& st, std::uint32_t p) {
   return is_clean_fit(st.fit[p], st.points, p) || st.locally_clean(p);
 }
 
+bool ConnectState::smooth_nearest_cached(std::uint32_t p) {
+  if (smooth_nearest.empty()) smooth_nearest.assign(size(), 0);
+  if (smooth_nearest[p] == 0) smooth_nearest[p] = smooth_neighbourhood(index, p, knn[p]) ? 2 : 1;
+  return smooth_nearest[p] == 2;
+}
+
 bool ConnectState::locally_clean(std::uint32_t p) {
   if (local_clean.empty()) local_clean.assign(size(), 0);
   if (local_clean[p] == 0) {

@@ -208,6 +208,11 @@ struct ConnectState {
   /// and how many were yes (in the tile phase, summed over the tiles).
   std::vector<std::uint8_t> local_clean;
   std::size_t local_clean_found = 0;
+  /// smooth_neighbourhood() of p, computed on first use and kept in smooth_nearest (0 not asked
+  /// yet, 1 no, 2 yes; allocated on first use): settle_smooth_end() asks it at every visit of a
+  /// one-sided NONCONFORMING point, which noisy inputs make by the thousand.
+  [[nodiscard]] bool smooth_nearest_cached(std::uint32_t p);
+  std::vector<std::uint8_t> smooth_nearest;
   /// Termini woken by a blocked open end (unblock_open_end()), each with that end: they grow at
   /// least until the end is in their K (rare, hence a map).
   std::unordered_map<std::uint32_t, std::uint32_t> woken_by;

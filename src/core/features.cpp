@@ -149,22 +149,43 @@ std::uint32_t nearest_beyond(const ConnectState& st, std::uint32_t p, Point inwa
 
 }  // namespace
 
+namespace {
+
+/// p and its kChainEndSamples nearest others (K(p)'s first, when K(p) holds them).
+std::array<std::uint32_t, kChainEndSamples + 1> with_nearest(const NeighborIndex& index, std::uint32_t p,
+                                                             const GrowingNeighbors& knn) {
+  std::array<std::uint32_t, kChainEndSamples + 1> run{};
+  run[0] = p;
+  const auto others = std::span(run).subspan(1);
+  if (knn.size() >= others.size()) {
+    for (std::size_t j = 0; j < others.size(); ++j) others[j] = knn[j];
+  } else if (index.nearest_others(p, others.size(), others) < others.size()) {
+    run[1] = kNone;  // fewer samples than that
+  }
+  return run;
+}
+
+}  // namespace
+
+bool smooth_neighbourhood(const NeighborIndex& index, std::uint32_t p, const GrowingNeighbors& knn) {
+  const auto run = with_nearest(index, p, knn);
+  if (run[1] == kNone) return false;
+  const std::span<const Point> pts = index.points();
+  const CircleFit circle = fit_circle(pts, run);
+  return circle.valid && residuals(circle, pts, run).max_abs <= kSmoothEndResidual * distance(pts[p], pts[run[1]]);
+}
+
 bool settle_smooth_end(ConnectState& st, std::uint32_t p) {
   const PointFit& f = st.fit[p];
   const GrowingNeighbors& knn = st.knn[p];
   if (st.state[p] != State::nonconforming || st.degree(p) != 0 || f.side[0].empty() == f.side[1].empty() ||
-      knn.size() < kChainEndSamples)
+      knn.size() < kChainEndSamples || !st.smooth_nearest_cached(p))
     return false;
   const int ne = f.side[0].empty() ? 1 : 0;
   const std::uint32_t y = one_sided_partner(st, p, ne);
   if (y == kNone || st.side_in(y, p) != st.free_slot(y)) return false;
-  std::array<std::uint32_t, kChainEndSamples + 1> nearest{};
-  nearest[0] = p;
-  for (std::size_t j = 0; j < kChainEndSamples; ++j) nearest[j + 1] = knn[j];
+  const auto nearest = with_nearest(st.index, p, knn);
   const CircleFit circle = fit_circle(st.points, nearest);
-  const double spacing = distance(st.points[p], st.points[knn[0]]);
-  if (!circle.valid || !(residuals(circle, st.points, nearest).max_abs <= kSmoothEndResidual * spacing))
-    return false;
   const std::uint32_t beyond = nearest_beyond(st, p, st.points[knn[0]] - st.points[p]);
   if (beyond != kNone && !(std::abs(circle.residual(st.points[beyond])) >
                            kSmoothEndOffArc * distance(st.points[p], st.points[beyond])))

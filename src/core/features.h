@@ -66,6 +66,9 @@ inline constexpr double kChainEndLinkRatio = 3.0;
 /// beyond, links there, and F6 cuts its own curve, which F5 then removes. Returns true if p
 /// settled.
 bool settle_smooth_end(ConnectState& st, std::uint32_t p);
+/// settle_smooth_end()'s first test: p and its kChainEndSamples nearest others make a fit that
+/// none of them is farther from than kSmoothEndResidual times p's nearest-neighbour distance.
+bool smooth_neighbourhood(const NeighborIndex& index, std::uint32_t p, const GrowingNeighbors& knn);
 /// On the noise-free samplings of the shared drawings 312 of 402 such ends are below 0.02, on
 /// their noisy samplings 2 of 2,285 (0.05: 359 and 20).
 inline constexpr double kSmoothEndResidual = 0.02;
