@@ -166,8 +166,9 @@ if(TARGET fitconnect_cli)
   # noise-free curves"; now 1,800, and this one of 10,500 more than 10,000).
   fitconnect_cli_test(cli_pass_limit_t_junction
     ARGS reconstruct|${D}/t_junction_large.xy|--ref-open-ends|--max-passes|10000
-    # (Stats::passes counts the most passes of one tile plus those over all samples: 13,705.)
-    STDOUT "note: stopped at the pass limit \\([0-9]+ passes, --max-passes\\): the result is partial; raise --max-passes\\. So many passes are needed by noise-free drawings with T-junctions or crossings \\(README, Known limitations; --method hnn-crust keeps those whole\\)")
+    # Stats::passes counts the most passes of one tile plus those over all samples (13,705): the
+    # note says the limit bounds each phase.
+    STDOUT "note: stopped at the pass limit \\([0-9]+ passes in all, the tile phase's included; --max-passes 10000 bounds each phase\\): the result is partial; raise --max-passes\\. So many passes are needed by noise-free drawings with T-junctions or crossings \\(README, Known limitations; --method hnn-crust keeps those whole\\)")
   # Clean curves are spared from fits that are not clean (Options::spare_clean_curves): on the
   # noise-free T most samples stay on curves; REF's purges eat it from its ends where its ends
   # grow as REF's do (--ref-open-ends: clean ends are bounded otherwise, and stop short of the

@@ -61,7 +61,7 @@ std::string plural(std::size_t n, const char* word) {
 /// A pass cap this high is met only by the inputs the summary's note names.
 constexpr std::uint64_t kManyPasses = 10000;
 
-void print_summary(std::ostream& out, const Result& r, std::size_t n_points) {
+void print_summary(std::ostream& out, const Result& r, std::size_t n_points, std::uint64_t max_passes) {
   std::size_t closed = 0;
   for (const Curve& c : r.curves) closed += c.closed;
   char seconds[32];
@@ -78,8 +78,14 @@ void print_summary(std::ostream& out, const Result& r, std::size_t n_points) {
   if (r.stats.duplicates > 0) out << " (" << r.stats.duplicates << " exact duplicates merged)";
   out << '\n';
   if (r.stats.pass_cap_hit) {
-    out << "  note: stopped at the pass limit (" << plural(r.stats.passes, "pass")
-        << ", --max-passes): the result is partial; raise --max-passes";
+    out << "  note: stopped at the pass limit (" << plural(r.stats.passes, "pass");
+    // Stats::passes adds the most passes of one tile to those over all samples; the limit
+    // bounds each phase (Options::max_passes).
+    if (r.stats.passes > max_passes)
+      out << " in all, the tile phase's included; --max-passes " << max_passes << " bounds each phase";
+    else
+      out << ", --max-passes";
+    out << "): the result is partial; raise --max-passes";
     // Which inputs get that far (docs/robustness.md, "The shape campaign"): with the default
     // growth bounds, only dense noise-free T-junctions and crossings, whose ends keep eating
     // into the curve; with REF's open-end rule also long open curves.
@@ -147,7 +153,7 @@ void reconstruct_one(const ReconstructArgs& a, const Options& options, const std
   if (format) write_result(output, result, points, *format, WriteOptions{.details = a.details});
   if (!a.quiet) {
     if (label) log << input << ": ";
-    print_summary(log, result, points.size());
+    print_summary(log, result, points.size(), options.max_passes);
     if (format && output != "-") log << "wrote " << output << '\n';
   }
   if (draw && !a.quiet) log << "wrote " << picture << '\n';
