@@ -421,17 +421,25 @@ TEST(SharedData, NoisierEndFitsChangeOnlyBotTowardsREFsCount) {
 // valid manifold and settles in a few thousand passes. A clean end at its bound (8 times its
 // neighbours' fits + 32) once woke a clean terminus that its neighbourhood already held, which
 // settled again at once, and the two took turns until the pass cap (seed 5: 99,999 passes).
-TEST(SharedDrawings, NoiseFreeSamplingsOfF1SettleFarBelowThePassCap) {
-  REQUIRE_DATA(path, "svg/f1.svg");
+/// The shape of a shared SVG drawing (svg/NAME), and its noise-free ε-sampling.
+GroundTruth drawing(const fs::path& path) {
   ShapeSpec spec;
   spec.kind = ShapeKind::svg;
   spec.file = path;
-  const GroundTruth truth = make_shape(spec);
+  return make_shape(spec);
+}
+std::vector<Point> eps_sampling(const GroundTruth& truth, double eps, std::uint64_t seed) {
+  SampleOptions sampling;
+  sampling.eps = eps;
+  sampling.seed = seed;
+  return sample_truth(truth, sampling).points;
+}
+
+TEST(SharedDrawings, NoiseFreeSamplingsOfF1SettleFarBelowThePassCap) {
+  REQUIRE_DATA(path, "svg/f1.svg");
+  const GroundTruth truth = drawing(path);
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-    SampleOptions sampling;
-    sampling.eps = 0.3;
-    sampling.seed = seed;
-    const auto pts = sample_truth(truth, sampling).points;
+    const auto pts = eps_sampling(truth, 0.3, seed);
     const Result r = reconstruct(pts);
     EXPECT_EQ(check_manifold(r, pts.size()), "") << "seed " << seed;
     EXPECT_FALSE(r.stats.pass_cap_hit) << "seed " << seed;
@@ -448,18 +456,12 @@ TEST(SharedDrawings, NoiseFreeSamplingsOfF1SettleFarBelowThePassCap) {
 // stroke ends are not clean enough to settle at once, settle_smooth_end()).
 TEST(SharedDrawings, ShortStrokesOfF3KeepTheirSamples) {
   REQUIRE_DATA(path, "svg/f3.svg");
-  ShapeSpec spec;
-  spec.kind = ShapeKind::svg;
-  spec.file = path;
-  const GroundTruth truth = make_shape(spec);
+  const GroundTruth truth = drawing(path);
   double total = 0.0;
   std::size_t runs = 0;
   for (double eps : {0.1, 0.3, 0.5}) {
     for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-      SampleOptions sampling;
-      sampling.eps = eps;
-      sampling.seed = seed;
-      const auto pts = sample_truth(truth, sampling).points;
+      const auto pts = eps_sampling(truth, eps, seed);
       const Result r = reconstruct(pts);
       ASSERT_EQ(check_manifold(r, pts.size()), "") << "eps " << eps << " seed " << seed;
       const Evaluation e = evaluate(r, truth.curves);
