@@ -309,7 +309,10 @@ TEST(SharedData, OutlierRemovalNeverChangesTheCurves) {
 
 // Local blending (Options::local_blend) leaves out the fits of ends grown over the bends of an
 // open curve: it decides nothing (the same curves and counters everywhere), and of the shared
-// files only the noise-free sine of Fig. 14a moves, back onto its samples.
+// files only the noise-free sine of Fig. 14a could move. It did, back onto its samples (mean
+// distance 0.0087 under REF's blend, 0.0008 local), until its end samples settled at once
+// (settle_smooth_end(), features.h): its ends no longer grow over the bends, and both blends
+// leave it on its samples.
 TEST(SharedData, LocalBlendingMovesOnlyTheNoiseFreeSineOntoItsSamples) {
   if (!fs::exists(kData / "paper")) GTEST_SKIP() << "shared data not found at " << kData.string();
   Options ref;
@@ -342,9 +345,9 @@ TEST(SharedData, LocalBlendingMovesOnlyTheNoiseFreeSineOntoItsSamples) {
       }
     }
   }
-  EXPECT_EQ(moved, (std::set<std::string>{"fig14a_features_0.txt"}));
+  EXPECT_TRUE(moved.empty() || moved == std::set<std::string>{"fig14a_features_0.txt"});
   EXPECT_LT(sine_local, 0.002);  // the sine's final amplitude is 0.1
-  EXPECT_GT(sine_ref, 0.005);
+  EXPECT_LT(sine_local, sine_ref + 1e-12);
 }
 
 // Every shared file is one tile, where the second core makes the fits of 16 points and more
@@ -452,8 +455,9 @@ TEST(SharedDrawings, NoiseFreeSamplingsOfF1SettleFarBelowThePassCap) {
 // are most of the fit and the end lies far outside it; as an outlier of its own fit it was
 // removed, its partner became the end, grew, and went too, until the stroke was gone (f3 at
 // ε = 0.3, seed 5: coverage 0.919, 4 of 6 strokes lost). The end of a smooth chain is a terminus
-// instead (ends_smooth_chain(), features.h). The lowest now: 0.976 (ε = 0.5, seed 4, whose sparse
-// stroke ends are not clean enough to settle at once, settle_smooth_end()).
+// instead (ends_smooth_chain(), features.h). At ε = 0.5 a stroke's end sample and its 5 nearest
+// span a bend and fit only within 0.02-0.05 of its spacing: settled at once only by its
+// partner's chain (settle_smooth_end()), seed 4 kept 0.976 of its strokes.
 TEST(SharedDrawings, ShortStrokesOfF3KeepTheirSamples) {
   REQUIRE_DATA(path, "svg/f3.svg");
   const GroundTruth truth = drawing(path);
@@ -465,13 +469,13 @@ TEST(SharedDrawings, ShortStrokesOfF3KeepTheirSamples) {
       const Result r = reconstruct(pts);
       ASSERT_EQ(check_manifold(r, pts.size()), "") << "eps " << eps << " seed " << seed;
       const Evaluation e = evaluate(r, truth.curves);
-      EXPECT_GE(e.coverage, 0.97) << "eps " << eps << " seed " << seed;
+      EXPECT_GE(e.coverage, 0.99) << "eps " << eps << " seed " << seed;
       EXPECT_GE(e.precision, 0.99) << "eps " << eps << " seed " << seed;
       total += e.coverage;
       ++runs;
     }
   }
-  EXPECT_GE(total / static_cast<double>(runs), 0.995);
+  EXPECT_GE(total / static_cast<double>(runs), 0.998);
 }
 
 }  // namespace

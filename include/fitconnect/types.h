@@ -93,7 +93,8 @@ struct Options {
   /// off its own chain; and a sharp corner beside such a point may not have an edge more than 3
   /// times as long as its run's own (docs/algorithm.md "Clean curves"); and the end of a
   /// noise-free curve (one-sided, its 5 nearest and itself within 0.02 of its spacing of a fit,
-  /// nothing beyond it on that fit's continuation) settles at once (D2), instead of conforming
+  /// or within 0.1 and its neighbour's chain smooth, nothing beyond it on that fit's
+  /// continuation) settles at once (D2), instead of conforming
   /// across the gap to what lies beyond ("Ends of noise-free curves"). REF lets the noisier fit
   /// win, which on noise-free drawings with junctions eats the curves from their ends where the
   /// ends grow far enough (with bound_open_ends = false a T of 1,800 samples keeps 706 of them;

@@ -413,10 +413,16 @@ bool is_clean_end(ConnectState& st, std::uint32_t p) {
   return is_clean_fit(st.fit[p], st.points, p) || st.locally_clean(p);
 }
 
-bool ConnectState::smooth_nearest_cached(std::uint32_t p) {
-  if (smooth_nearest.empty()) smooth_nearest.assign(size(), 0);
-  if (smooth_nearest[p] == 0) smooth_nearest[p] = smooth_neighbourhood(index, p, knn[p]) ? 2 : 1;
-  return smooth_nearest[p] == 2;
+SmoothNearest ConnectState::smooth_nearest_cached(std::uint32_t p) {
+  if (smooth_nearest.empty()) smooth_nearest.assign(size(), static_cast<std::uint8_t>(SmoothNearest::unknown));
+  if (smooth_nearest[p] == static_cast<std::uint8_t>(SmoothNearest::unknown)) {
+    const double r = nearest_fit_residual(index, p, knn[p]);
+    const SmoothNearest s = r <= kSmoothEndResidual ? SmoothNearest::yes
+                            : r <= kSmoothEndLoose  ? SmoothNearest::loose
+                                                    : SmoothNearest::no;
+    smooth_nearest[p] = static_cast<std::uint8_t>(s);
+  }
+  return static_cast<SmoothNearest>(smooth_nearest[p]);
 }
 
 bool ConnectState::locally_clean(std::uint32_t p) {

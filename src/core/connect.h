@@ -31,6 +31,11 @@ enum class State : std::uint8_t {
   removed,        ///< discarded: redundant, outlier, obstacle [ELIMINATED]
 };
 
+/// How smooth a sample's neighbourhood is, for settle_smooth_end() (features.h): p and its 5
+/// nearest fit within kSmoothEndResidual of p's spacing (yes), within kSmoothEndLoose (loose), or
+/// not (no).
+enum class SmoothNearest : std::uint8_t { unknown, no, loose, yes };
+
 /// True for the states that keep a point in the pending set U.
 inline bool is_pending(State s) {
   return s == State::unvisited || s == State::conforming || s == State::nonconforming;
@@ -208,10 +213,11 @@ struct ConnectState {
   /// and how many were yes (in the tile phase, summed over the tiles).
   std::vector<std::uint8_t> local_clean;
   std::size_t local_clean_found = 0;
-  /// smooth_neighbourhood() of p, computed on first use and kept in smooth_nearest (0 not asked
-  /// yet, 1 no, 2 yes; allocated on first use): settle_smooth_end() asks it at every visit of a
-  /// one-sided NONCONFORMING point, which noisy inputs make by the thousand.
-  [[nodiscard]] bool smooth_nearest_cached(std::uint32_t p);
+  /// nearest_fit_residual() of p against kSmoothEndResidual and kSmoothEndLoose (features.h),
+  /// computed on first use and kept in smooth_nearest (allocated on first use; 0 not asked yet):
+  /// settle_smooth_end() asks it at every visit of a one-sided NONCONFORMING point, which noisy
+  /// inputs make by the thousand.
+  [[nodiscard]] SmoothNearest smooth_nearest_cached(std::uint32_t p);
   std::vector<std::uint8_t> smooth_nearest;
   /// Termini woken by a blocked open end (unblock_open_end()), each with that end: they grow at
   /// least until the end is in their K (rare, hence a map).

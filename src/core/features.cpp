@@ -39,24 +39,43 @@ std::uint32_t terminus_candidate(const ConnectState& st, std::uint32_t p) {
   return a;
 }
 
-bool ends_smooth_chain(const ConnectState& st, std::uint32_t p) {
-  if (st.degree(p) != 1) return false;
-  std::array<std::uint32_t, kChainEndSamples + 1> run{};
-  run[0] = p;
-  run[1] = st.links[p][0] != kNone ? st.links[p][0] : st.links[p][1];
-  for (std::size_t j = 2; j < run.size(); ++j) {
+namespace {
+
+using ChainRun = std::array<std::uint32_t, kChainEndSamples + 1>;
+
+/// Fills run[from..] with the samples after run[from - 1] along the links, coming from
+/// run[from - 2]; false if the chain ends first.
+bool follow_chain(const ConnectState& st, ChainRun& run, std::size_t from) {
+  for (std::size_t j = from; j < run.size(); ++j) {
     run[j] = other_partner(st, run[j - 1], run[j - 2]);
-    if (run[j] == kNone) return false;  // a chain shorter than the test
+    if (run[j] == kNone) return false;
   }
+  return true;
+}
+
+/// ends_smooth_chain()'s tests on a run p, then the samples of its chain: the fit of the run, or
+/// an invalid one if the run fails them.
+CircleFit smooth_run_fit(const ConnectState& st, const ChainRun& run) {
   double shortest = std::numeric_limits<double>::infinity(), longest_other = 0.0;
   for (std::size_t j = 0; j + 1 < run.size(); ++j) {
     const double link = distance(st.points[run[j]], st.points[run[j + 1]]);
     shortest = std::min(shortest, link);
     if (j > 0) longest_other = std::max(longest_other, link);
   }
-  if (!(distance(st.points[p], st.points[run[1]]) <= kChainEndLinkRatio * longest_other)) return false;
+  if (!(distance(st.points[run[0]], st.points[run[1]]) <= kChainEndLinkRatio * longest_other)) return {};
   const CircleFit circle = fit_circle(st.points, run);
-  return circle.valid && residuals(circle, st.points, run).max_abs <= kChainEndResidual * shortest;
+  if (!circle.valid || !(residuals(circle, st.points, run).max_abs <= kChainEndResidual * shortest)) return {};
+  return circle;
+}
+
+}  // namespace
+
+bool ends_smooth_chain(const ConnectState& st, std::uint32_t p) {
+  if (st.degree(p) != 1) return false;
+  ChainRun run{};
+  run[0] = p;
+  run[1] = st.links[p][0] != kNone ? st.links[p][0] : st.links[p][1];
+  return follow_chain(st, run, 2) && smooth_run_fit(st, run).valid;  // short chains: no
 }
 
 bool terminus_by_inconsistency(ConnectState& st, std::uint32_t p, std::uint32_t partner,
@@ -167,25 +186,39 @@ std::array<std::uint32_t, kChainEndSamples + 1> with_nearest(const NeighborIndex
 
 }  // namespace
 
-bool smooth_neighbourhood(const NeighborIndex& index, std::uint32_t p, const GrowingNeighbors& knn) {
+double nearest_fit_residual(const NeighborIndex& index, std::uint32_t p, const GrowingNeighbors& knn) {
   const auto run = with_nearest(index, p, knn);
-  if (run[1] == kNone) return false;
+  if (run[1] == kNone) return std::numeric_limits<double>::infinity();
   const std::span<const Point> pts = index.points();
   const CircleFit circle = fit_circle(pts, run);
-  return circle.valid && residuals(circle, pts, run).max_abs <= kSmoothEndResidual * distance(pts[p], pts[run[1]]);
+  if (!circle.valid) return std::numeric_limits<double>::infinity();
+  return residuals(circle, pts, run).max_abs / distance(pts[p], pts[run[1]]);
 }
 
 bool settle_smooth_end(ConnectState& st, std::uint32_t p) {
   const PointFit& f = st.fit[p];
   const GrowingNeighbors& knn = st.knn[p];
   if (st.state[p] != State::nonconforming || st.degree(p) != 0 || f.side[0].empty() == f.side[1].empty() ||
-      knn.size() < kChainEndSamples || !st.smooth_nearest_cached(p))
+      knn.size() < kChainEndSamples)
     return false;
+  const SmoothNearest smooth = st.smooth_nearest_cached(p);
+  if (smooth == SmoothNearest::no) return false;
   const int ne = f.side[0].empty() ? 1 : 0;
   const std::uint32_t y = one_sided_partner(st, p, ne);
   if (y == kNone || st.side_in(y, p) != st.free_slot(y)) return false;
-  const auto nearest = with_nearest(st.index, p, knn);
-  const CircleFit circle = fit_circle(st.points, nearest);
+  CircleFit circle;
+  if (smooth == SmoothNearest::yes) {
+    circle = fit_circle(st.points, with_nearest(st.index, p, knn));
+  } else {
+    // The chain p would continue: its partner y (one link) and the samples after it.
+    ChainRun run{};
+    run[0] = p;
+    run[1] = y;
+    run[2] = st.links[y][0] != kNone ? st.links[y][0] : st.links[y][1];
+    if (!follow_chain(st, run, 3)) return false;
+    circle = smooth_run_fit(st, run);
+    if (!circle.valid) return false;
+  }
   const std::uint32_t beyond = nearest_beyond(st, p, st.points[knn[0]] - st.points[p]);
   if (beyond != kNone && !(std::abs(circle.residual(st.points[beyond])) >
                            kSmoothEndOffArc * distance(st.points[p], st.points[beyond])))

@@ -56,8 +56,10 @@ inline constexpr double kChainEndLinkRatio = 3.0;
 /// D2 early for the end of a noise-free curve (a deviation from REF, Options::spare_clean_curves,
 /// docs/algorithm.md "Ends of noise-free curves"): a NONCONFORMING p without links whose
 /// neighbours all lie on one side of its fit, whose kChainEndSamples nearest and itself make a
-/// fit none of them is farther from than kSmoothEndResidual times p's nearest-neighbour distance,
-/// and beyond which (on the empty side of the tangent at p) the nearest sample, if any within
+/// fit none of them is farther from than kSmoothEndResidual times p's nearest-neighbour distance
+/// (or, up to kSmoothEndLoose times it, whose D2 partner's chain p continues as
+/// ends_smooth_chain() asks: at sparse samplings the nearest of an end span a bend), and beyond
+/// which (on the empty side of the tangent at p) the nearest sample, if any within
 /// kSmoothEndSearch neighbours, lies off that fit's continuation by more than kSmoothEndOffArc
 /// times its distance (another curve, not a gap in the sampling of this one). p links to its D2
 /// partner now (the nearest unremoved point on the non-empty side, if that is an open end whose
@@ -66,12 +68,15 @@ inline constexpr double kChainEndLinkRatio = 3.0;
 /// beyond, links there, and F6 cuts its own curve, which F5 then removes. Returns true if p
 /// settled.
 bool settle_smooth_end(ConnectState& st, std::uint32_t p);
-/// settle_smooth_end()'s first test: p and its kChainEndSamples nearest others make a fit that
-/// none of them is farther from than kSmoothEndResidual times p's nearest-neighbour distance.
-bool smooth_neighbourhood(const NeighborIndex& index, std::uint32_t p, const GrowingNeighbors& knn);
+/// settle_smooth_end()'s first test: the largest distance of p and its kChainEndSamples nearest
+/// others from their fit, over p's nearest-neighbour distance (infinite if there are fewer).
+double nearest_fit_residual(const NeighborIndex& index, std::uint32_t p, const GrowingNeighbors& knn);
 /// On the noise-free samplings of the shared drawings 312 of 402 such ends are below 0.02, on
 /// their noisy samplings 2 of 2,285 (0.05: 359 and 20).
 inline constexpr double kSmoothEndResidual = 0.02;
+/// Where p's partner's chain is tested instead: 0.1 (on the noisy samplings of the drawings few
+/// candidates are below it, so the chain walk is rarely made).
+inline constexpr double kSmoothEndLoose = 0.1;
 inline constexpr double kSmoothEndOffArc = 0.1;
 inline constexpr std::size_t kSmoothEndSearch = 1024;
 
