@@ -4,7 +4,8 @@
 # including the Python tests (their interpreter gets the ASan runtime through LD_PRELOAD, see
 # python/CMakeLists.txt); pass ctest arguments to narrow it, e.g. scripts/sanitize.sh -LE python.
 # PRESET=tsan runs the ThreadSanitizer build instead (build-tsan/, every test but the Python
-# module's, which is not built there: the fit helper thread and the parallel stages).
+# module's, which is not built there: the fit helper thread and the parallel stages; nor those
+# labelled "long", single-threaded work that TSan slows 50-fold).
 # Any sanitizer report aborts the test that triggered it, so a finding fails the run.
 #   scripts/sanitize.sh                  configure + build + full ctest
 #   PRESET=tsan scripts/sanitize.sh
@@ -22,5 +23,7 @@ cmake --preset "$PRESET"
 cmake --build --preset "$PRESET" -j "$JOBS"
 built=$(date +%s)
 echo "sanitize: $PRESET build took $((built - start)) s"
-ctest --preset "$PRESET" -j "$JOBS" --timeout 1500 "$@"
+skip=()
+if [ "$PRESET" = tsan ]; then skip=(-LE long); fi
+ctest --preset "$PRESET" -j "$JOBS" --timeout 1500 "${skip[@]}" "$@"
 echo "sanitize: tests took $(( $(date +%s) - built )) s (build + tests $(( $(date +%s) - start )) s)"

@@ -169,6 +169,10 @@ if(TARGET fitconnect_cli)
     # Stats::passes counts the most passes of one tile plus those over all samples (13,705): the
     # note says the limit bounds each phase.
     STDOUT "note: stopped at the pass limit \\([0-9]+ passes in all, the tile phase's included; --max-passes 10000 bounds each phase\\): the result is partial; raise --max-passes\\. So many passes are needed by noise-free drawings with T-junctions or crossings \\(README, Known limitations; --method hnn-crust keeps those whole\\)")
+  # 10^4 passes of an end growing one neighbour a pass: 4 s here, 47 s under ASan, 250 s under
+  # TSan, which is there for the threads while this tests the CLI's note; scripts/sanitize.sh
+  # leaves the label "long" out of the TSan run.
+  set_tests_properties(cli_pass_limit_t_junction PROPERTIES LABELS long)
   # Clean curves are spared from fits that are not clean (Options::spare_clean_curves): on the
   # noise-free T most samples stay on curves; REF's purges eat it from its ends where its ends
   # grow as REF's do (--ref-open-ends: clean ends are bounded otherwise, and stop short of the
