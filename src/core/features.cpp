@@ -151,10 +151,6 @@ std::uint32_t one_sided_partner(const ConnectState& st, std::uint32_t p, int ne)
   return q != kNone && st.state[q] == State::conforming && st.degree(q) == 1 ? q : kNone;
 }
 
-}  // namespace
-
-namespace {
-
 /// The nearest sample beyond the end p, on the empty side of its tangent (`inward` points from p
 /// to its nearest neighbour), among its kSmoothEndSearch nearest; kNone if there is none.
 std::uint32_t nearest_beyond(const ConnectState& st, std::uint32_t p, Point inward) {
@@ -166,14 +162,9 @@ std::uint32_t nearest_beyond(const ConnectState& st, std::uint32_t p, Point inwa
   }
 }
 
-}  // namespace
-
-namespace {
-
 /// p and its kChainEndSamples nearest others (K(p)'s first, when K(p) holds them).
-std::array<std::uint32_t, kChainEndSamples + 1> with_nearest(const NeighborIndex& index, std::uint32_t p,
-                                                             const GrowingNeighbors& knn) {
-  std::array<std::uint32_t, kChainEndSamples + 1> run{};
+ChainRun with_nearest(const NeighborIndex& index, std::uint32_t p, const GrowingNeighbors& knn) {
+  ChainRun run{};
   run[0] = p;
   const auto others = std::span(run).subspan(1);
   if (knn.size() >= others.size()) {
