@@ -478,4 +478,29 @@ TEST(SharedDrawings, ShortStrokesOfF3KeepTheirSamples) {
   EXPECT_GE(total / static_cast<double>(runs), 0.998);
 }
 
+// Noise-free ε-samplings of the shared drawing f1, whose strokes end on others or leave them
+// (T- and Y-junctions). A fit of samples of two strokes conforms; F1 linked p far along it and F5
+// removed the samples between as redundant, a stroke's length at a time (ε = 0.5, seed 4: 41 % of
+// a stroke lost, coverage 0.977; mean 0.991). Such a fit does not conform now
+// (fit_blends_smooth_curves(), features.h).
+TEST(SharedDrawings, StrokesOfF1KeepTheirSamplesAtJunctions) {
+  REQUIRE_DATA(path, "svg/f1.svg");
+  const GroundTruth truth = drawing(path);
+  double total = 0.0;
+  std::size_t runs = 0;
+  for (double eps : {0.3, 0.5}) {
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      const auto pts = eps_sampling(truth, eps, seed);
+      const Result r = reconstruct(pts);
+      ASSERT_EQ(check_manifold(r, pts.size()), "") << "eps " << eps << " seed " << seed;
+      const Evaluation e = evaluate(r, truth.curves);
+      EXPECT_GE(e.coverage, 0.975) << "eps " << eps << " seed " << seed;
+      EXPECT_GE(e.precision, 0.99) << "eps " << eps << " seed " << seed;
+      total += e.coverage;
+      ++runs;
+    }
+  }
+  EXPECT_GE(total / static_cast<double>(runs), 0.995);
+}
+
 }  // namespace

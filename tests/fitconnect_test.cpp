@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "fitconnect/fitconnect.h"
+#include "fitconnect/metrics.h"
 #include "fitconnect/sample.h"
 #include "manifold_check.h"
 #include "moved_copies.h"
@@ -544,6 +545,37 @@ TEST(FitConnect, AGapInTheSamplingOfANoiseFreeCurveIsNoEnd) {
     ASSERT_EQ(r.curves.size(), 1u) << gap;
     EXPECT_TRUE(r.curves[0].closed) << gap;
     EXPECT_EQ(r.curves[0].indices.size(), pts.size()) << gap;
+  }
+}
+
+// A noise-free line drawing of four strokes (SVG user units, y down): a bar, two strokes that
+// leave it from one point, and a stroke whose end touches it. A fit of samples of two strokes
+// conforms as soon as p lies between its farthest neighbours (Condition 3); F1 then linked p to
+// the farthest neighbour that agreed, F5 removed the noise-free samples in between as redundant,
+// and the removals ran up the touching stroke: at eps = 0.3 it lost most of its length (coverage
+// 0.86-0.92). Such a fit does not conform now (fit_blends_smooth_curves(), features.h).
+TEST(FitConnect, NoiseFreeStrokesMeetingAtJunctionsKeepTheirSamples) {
+  GroundTruth truth;
+  truth.curves = parse_svg(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\">"
+      "<path d=\"M 0 100 C 60 90 140 90 200 100\"/>"
+      "<path d=\"M 100 92.5 C 90 70 60 60 40 20\"/>"
+      "<path d=\"M 100 92.5 C 110 70 140 60 160 20\"/>"
+      "<path d=\"M 30 96 C 20 130 40 160 20 190\"/></svg>",
+      "junctions");
+  ASSERT_EQ(truth.curves.size(), 4u);
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    SampleOptions sampling;
+    sampling.eps = 0.3;
+    sampling.seed = seed;
+    const auto pts = sample_truth(truth, sampling).points;
+    const Result r = run(pts);
+    const std::string at = "seed " + std::to_string(seed);
+    ASSERT_EQ(check_manifold(r, pts.size()), "") << at;
+    const Evaluation e = evaluate(r, truth.curves);
+    EXPECT_GE(e.coverage, 0.98) << at;
+    EXPECT_GE(e.precision, 0.99) << at;
+    for (const CurveMatch& m : e.matches) EXPECT_GE(m.coverage, 0.9) << at;
   }
 }
 

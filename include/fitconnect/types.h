@@ -95,10 +95,13 @@ struct Options {
   /// noise-free curve (one-sided, its 5 nearest and itself within 0.02 of its spacing of a fit,
   /// or within 0.1 and its neighbour's chain smooth, nothing beyond it on that fit's
   /// continuation) settles at once (D2), instead of conforming
-  /// across the gap to what lies beyond ("Ends of noise-free curves"). REF lets the noisier fit
+  /// across the gap to what lies beyond ("Ends of noise-free curves"); and a smooth point does
+  /// not take a fit of noise-free samples of more than one curve (a fitted point off it by more
+  /// than half p's spacing, a quarter of them smooth: "Fits across noise-free curves"), which
+  /// would link far across a junction and remove the samples in between. REF lets the noisier fit
   /// win, which on noise-free drawings with junctions eats the curves from their ends where the
   /// ends grow far enough (with bound_open_ends = false a T of 1,800 samples keeps 706 of them;
-  /// with these rules 1,645). Noisy samples have no clean fits of that size: no shared data file
+  /// with these rules 1,686). Noisy samples have no clean fits of that size: no shared data file
   /// changes.
   /// false: REF's rule (for comparison).
   bool spare_clean_curves = true;

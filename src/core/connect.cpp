@@ -631,6 +631,10 @@ void visit(ConnectState& st, std::uint32_t p) {
       st.fit[p].size() >= kCleanFitMinSize && !is_clean_fit(st.fit[p], st.points, p) &&
       holds_foreign_clean_curve(st, p))
     st.set_state(p, State::nonconforming);
+  // Nor (docs/algorithm.md "Fits across noise-free curves") a fit of noise-free samples of more
+  // than one curve: F5 and F6 would remove and cut them. J keeps the last fit.
+  if (grew && st.spare_clean_curves && st.state[p] == State::conforming && fit_blends_smooth_curves(st, p))
+    st.set_state(p, State::nonconforming);
   // An outlier of its own fit (a deviation from REF, docs/algorithm.md "Outliers of their own
   // fit"): its neighbourhood is a good fit of some curve, but p itself lies far outside it. If
   // the fit conforms (p's projection lies inside the arc), p would link, and its fit would cut

@@ -118,6 +118,20 @@ bool much_noisier_fit(std::span<const Point> points, std::uint32_t p, const Poin
   return residuals_above(after, points, p, kNoisierEndFitFactor * e_before, kNoisierEndFitMinOff);
 }
 
+bool fit_blends_smooth_curves(ConnectState& st, std::uint32_t p) {
+  const PointFit& f = st.fit[p];
+  // The cached smoothness first: on noisy inputs it fails at once, for almost every p.
+  if (f.size() < kBlendFitMinSize || !f.exists() || st.knn[p].size() == 0 ||
+      st.smooth_nearest_cached(p) != SmoothNearest::yes)
+    return false;
+  const auto members = f.side.all();
+  const double d1 = distance(st.points[p], st.points[st.knn[p][0]]);
+  if (!(residuals(f.circle, st.points, members).max_abs > kBlendResidual * d1)) return false;
+  std::size_t smooth = 0;
+  for (std::uint32_t q : members) smooth += st.smooth_nearest_cached(q) == SmoothNearest::yes;
+  return static_cast<double>(smooth) >= kBlendSmoothShare * static_cast<double>(members.size());
+}
+
 namespace {
 
 /// D1 for a CONFORMING p with one link: link the single NONCONFORMING point on its free side as a

@@ -38,6 +38,21 @@ inline constexpr double kNoisierEndFitFactor = 3.0;
 inline constexpr double kNoisierEndFitFloor = 0.05;
 inline constexpr std::size_t kNoisierEndFitMinOff = 4;
 
+/// Whether p's new fit spans more than one noise-free curve (a deviation from REF,
+/// Options::spare_clean_curves, docs/algorithm.md "Fits across noise-free curves"); visit() then
+/// does not let it conform. Condition 3 is a betweenness test: at a T-junction, or where two
+/// curves pass close, a fit of samples of both conforms, F1 links p to the farthest neighbour
+/// that agrees, F5 removes the noise-free samples in between as redundant and F6 cuts the rest.
+/// True when the fit has kBlendFitMinSize points or more, p and its kChainEndSamples nearest make
+/// a fit within kSmoothEndResidual of p's nearest-neighbour distance d1 (settle_smooth_end()'s
+/// test), some fitted point lies farther than kBlendResidual x d1 from the new fit, and at least
+/// kBlendSmoothShare of the fitted points pass the same smoothness test as p: noise-free samples,
+/// not noise, for which a single smooth sample is chance.
+bool fit_blends_smooth_curves(ConnectState& st, std::uint32_t p);
+inline constexpr std::size_t kBlendFitMinSize = 6;
+inline constexpr double kBlendResidual = 0.5;
+inline constexpr double kBlendSmoothShare = 0.25;
+
 /// Whether the linked open end p lies on the smooth continuation of its own chain: p and the next
 /// kChainEndSamples points along its links make a fit (§3) that none of them is farther from than
 /// kChainEndResidual times the shortest of their links, and p's own link is at most
