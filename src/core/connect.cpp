@@ -1,6 +1,8 @@
 #include "core/connect.h"
 
 #include <algorithm>
+#include <array>
+#include <limits>
 #include <optional>
 #include <string>
 #include <utility>
@@ -413,16 +415,38 @@ bool is_clean_end(ConnectState& st, std::uint32_t p) {
   return is_clean_fit(st.fit[p], st.points, p) || st.locally_clean(p);
 }
 
+namespace {
+
+SmoothNearest smooth_class(double residual_share) {
+  return residual_share <= kSmoothEndResidual ? SmoothNearest::yes
+         : residual_share <= kSmoothEndLoose  ? SmoothNearest::loose
+                                              : SmoothNearest::no;
+}
+
+}  // namespace
+
 SmoothNearest ConnectState::smooth_nearest_cached(std::uint32_t p) {
   if (smooth_nearest.empty()) smooth_nearest.assign(size(), static_cast<std::uint8_t>(SmoothNearest::unknown));
-  if (smooth_nearest[p] == static_cast<std::uint8_t>(SmoothNearest::unknown)) {
-    const double r = nearest_fit_residual(index, p, knn[p]);
-    const SmoothNearest s = r <= kSmoothEndResidual ? SmoothNearest::yes
-                            : r <= kSmoothEndLoose  ? SmoothNearest::loose
-                                                    : SmoothNearest::no;
-    smooth_nearest[p] = static_cast<std::uint8_t>(s);
-  }
+  if (smooth_nearest[p] == static_cast<std::uint8_t>(SmoothNearest::unknown))
+    smooth_nearest[p] = static_cast<std::uint8_t>(smooth_class(nearest_fit_residual(index, p, knn[p])));
   return static_cast<SmoothNearest>(smooth_nearest[p]);
+}
+
+void ConnectState::note_nearest_fit(std::uint32_t p) {
+  const PointFit& f = fit[p];
+  if (knn[p].size() != kChainEndSamples || f.size() != kChainEndSamples + 1) return;
+  if (smooth_nearest.empty()) smooth_nearest.assign(size(), static_cast<std::uint8_t>(SmoothNearest::unknown));
+  if (smooth_nearest[p] != static_cast<std::uint8_t>(SmoothNearest::unknown)) return;
+  // nearest_fit_residual()'s value: the same points in the same order (p, then K(p)), so the
+  // same circle, and the largest residual over them all.
+  double r = std::numeric_limits<double>::infinity();
+  if (f.circle.valid) {
+    std::array<std::uint32_t, kChainEndSamples + 1> run{};
+    run[0] = p;
+    for (std::size_t j = 0; j < kChainEndSamples; ++j) run[j + 1] = knn[p][j];
+    r = residuals(f.circle, points, run).max_abs / distance(points[p], points[run[1]]);
+  }
+  smooth_nearest[p] = static_cast<std::uint8_t>(smooth_class(r));
 }
 
 bool ConnectState::locally_clean(std::uint32_t p) {
@@ -613,6 +637,7 @@ void visit(ConnectState& st, std::uint32_t p) {
                                               : make_fit(st.points, p, knn.list(), SideOrder::if_conforming));
     ++st.counters.fits;
     st.changed = true;
+    if (st.spare_clean_curves) st.note_nearest_fit(p);
     st.set_state(p, st.fit[p].conforming ? State::conforming : State::nonconforming);
     // A deviation from REF (docs/algorithm.md "Noisier fits of open ends"): an open end whose
     // larger fit conforms only by reaching over another stretch of curve, far noisier than its

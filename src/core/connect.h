@@ -218,6 +218,10 @@ struct ConnectState {
   /// settle_smooth_end() asks it at every visit of a one-sided NONCONFORMING point, which noisy
   /// inputs make by the thousand.
   [[nodiscard]] SmoothNearest smooth_nearest_cached(std::uint32_t p);
+  /// Fills smooth_nearest for p from its new fit if that is the fit of p and its
+  /// kChainEndSamples nearest (K(p) of that size), the same fit nearest_fit_residual() makes: on
+  /// noisy inputs almost every sample passes that size, and fit_blends_smooth_curves() asks them all.
+  void note_nearest_fit(std::uint32_t p);
   std::vector<std::uint8_t> smooth_nearest;
   /// Termini woken by a blocked open end (unblock_open_end()), each with that end: they grow at
   /// least until the end is in their K (rare, hence a map).
