@@ -482,7 +482,10 @@ TEST(SharedDrawings, ShortStrokesOfF3KeepTheirSamples) {
 // (T- and Y-junctions). A fit of samples of two strokes conforms; F1 linked p far along it and F5
 // removed the samples between as redundant, a stroke's length at a time (ε = 0.5, seed 4: 41 % of
 // a stroke lost, coverage 0.977; mean 0.991). Such a fit does not conform now
-// (fit_blends_smooth_curves(), features.h).
+// (fit_blends_smooth_curves(), features.h; mean 0.996, lowest 0.978), nor one of a sample
+// without links or of a smooth chain's end that would cut a noise-free curve (connect.cpp,
+// holds_smooth_curve(): a junction sample's fit reached a closed curve 17 spacings away and cut
+// its bottom off).
 TEST(SharedDrawings, StrokesOfF1KeepTheirSamplesAtJunctions) {
   REQUIRE_DATA(path, "svg/f1.svg");
   const GroundTruth truth = drawing(path);
@@ -494,13 +497,13 @@ TEST(SharedDrawings, StrokesOfF1KeepTheirSamplesAtJunctions) {
       const Result r = reconstruct(pts);
       ASSERT_EQ(check_manifold(r, pts.size()), "") << "eps " << eps << " seed " << seed;
       const Evaluation e = evaluate(r, truth.curves);
-      EXPECT_GE(e.coverage, 0.975) << "eps " << eps << " seed " << seed;
+      EXPECT_GE(e.coverage, 0.995) << "eps " << eps << " seed " << seed;
       EXPECT_GE(e.precision, 0.99) << "eps " << eps << " seed " << seed;
       total += e.coverage;
       ++runs;
     }
   }
-  EXPECT_GE(total / static_cast<double>(runs), 0.995);
+  EXPECT_GE(total / static_cast<double>(runs), 0.999);
 }
 
 }  // namespace

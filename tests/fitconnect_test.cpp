@@ -553,7 +553,11 @@ TEST(FitConnect, AGapInTheSamplingOfANoiseFreeCurveIsNoEnd) {
 // conforms as soon as p lies between its farthest neighbours (Condition 3); F1 then linked p to
 // the farthest neighbour that agreed, F5 removed the noise-free samples in between as redundant,
 // and the removals ran up the touching stroke: at eps = 0.3 it lost most of its length (coverage
-// 0.86-0.92). Such a fit does not conform now (fit_blends_smooth_curves(), features.h).
+// 0.86-0.92). Such a fit does not conform now (fit_blends_smooth_curves(), features.h). Nor does
+// the grown fit of the touching stroke's open end, or of a sample without links, where it would
+// cut the bar (connect.cpp, holds_smooth_curve()): before, that stroke kept 0.92-0.93 of its
+// length, and without the rule for linked ends its tip was joined to the bar's far end by an
+// edge across the drawing (precision 0.85).
 TEST(FitConnect, NoiseFreeStrokesMeetingAtJunctionsKeepTheirSamples) {
   GroundTruth truth;
   truth.curves = parse_svg(
@@ -573,9 +577,9 @@ TEST(FitConnect, NoiseFreeStrokesMeetingAtJunctionsKeepTheirSamples) {
     const std::string at = "seed " + std::to_string(seed);
     ASSERT_EQ(check_manifold(r, pts.size()), "") << at;
     const Evaluation e = evaluate(r, truth.curves);
-    EXPECT_GE(e.coverage, 0.98) << at;
+    EXPECT_GE(e.coverage, 0.995) << at;
     EXPECT_GE(e.precision, 0.99) << at;
-    for (const CurveMatch& m : e.matches) EXPECT_GE(m.coverage, 0.9) << at;
+    for (const CurveMatch& m : e.matches) EXPECT_GE(m.coverage, 0.99) << at;
   }
 }
 

@@ -341,12 +341,13 @@ Action add_reconstruct_command(CLI::App& app) {
                "that none leaves by more than 1/1000 of its reach), as the authors' program does, "
                "let a linked point take such a fit, let a sharp corner beside such a stretch "
                "link to a run far away, settle the end of a noise-free curve only once its "
-               "neighbourhood holds every sample, and let a fit of noise-free samples of two curves "
-               "conform (it links across the junction and removes the samples between). For "
-               "comparisons with REF; the same result on the paper's "
-               "data (noisy samples have no clean fits), but noise-free drawings with junctions "
-               "are eaten from their ends where the ends grow far enough (with --ref-open-ends a "
-               "T of 1,800 samples keeps 706 of them instead of 1,686).");
+               "neighbourhood holds every sample, let a fit of noise-free samples of two curves "
+               "conform (it links across the junction and removes the samples between), and let a "
+               "point without links or an open end cut a noise-free curve its fit reaches. For "
+               "comparisons with REF; the same result on the paper's data but Cup0 (131 vertices "
+               "instead of 132, REF 136), but noise-free drawings with junctions are eaten from "
+               "their ends where the ends grow far enough (with --ref-open-ends a T of 1,800 "
+               "samples keeps 706 of them instead of 1,688).");
   sub->add_flag("--ref-blend", args->ref_blend,
                "Blend every vertex with every fit that covers it, as the authors' program does, "
                "instead of leaving out the fits of curve points that grew far past their "

@@ -98,11 +98,14 @@ struct Options {
   /// across the gap to what lies beyond ("Ends of noise-free curves"); and a smooth point does
   /// not take a fit of noise-free samples of more than one curve (a fitted point off it by more
   /// than half p's spacing, a quarter of them smooth: "Fits across noise-free curves"), which
-  /// would link far across a junction and remove the samples in between. REF lets the noisier fit
+  /// would link far across a junction and remove the samples in between; nor does a point
+  /// without links, or a smooth chain's linked end, take a fit that is not clean, mostly of
+  /// noise-free samples, that would cut a noise-free curve ("Points beside noise-free curves").
+  /// REF lets the noisier fit
   /// win, which on noise-free drawings with junctions eats the curves from their ends where the
   /// ends grow far enough (with bound_open_ends = false a T of 1,800 samples keeps 706 of them;
-  /// with these rules 1,686). Noisy samples have no clean fits of that size: no shared data file
-  /// changes.
+  /// with these rules 1,688). Noisy samples have no clean fits of that size and few noise-free
+  /// points: of the shared data files only Cup0 changes (132 vertices instead of 131, REF 136).
   /// false: REF's rule (for comparison).
   bool spare_clean_curves = true;
   /// Blend with local fits only (docs/algorithm.md "Local blending"): a vertex takes no

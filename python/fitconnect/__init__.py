@@ -177,11 +177,13 @@ def reconstruct(
             or more that none leaves by more than 1/1000 of its reach), as the authors' program
             does, let a linked point take such a fit, let a sharp corner beside such a
             stretch link to a run far away, settle the end of a noise-free curve only once
-            its neighbourhood holds every sample, and let a fit of noise-free samples of two
-            curves conform (it links across the junction and removes the samples between).
-            For comparisons with REF: the same result on the paper's data (noisy samples have no clean fits); noise-free drawings with junctions
-            are eaten from their ends where the ends grow far enough (with ref_open_ends=True a
-            T of 1,800 samples keeps 706 of them instead of 1,686).
+            its neighbourhood holds every sample, let a fit of noise-free samples of two
+            curves conform (it links across the junction and removes the samples between),
+            and let a point without links or an open end cut a noise-free curve its fit
+            reaches. For comparisons with REF: the same result on the paper's data but Cup0
+            (131 vertices instead of 132, REF 136); noise-free drawings with junctions are
+            eaten from their ends where the ends grow far enough (with ref_open_ends=True a
+            T of 1,800 samples keeps 706 of them instead of 1,688).
         ref_blend: blend every vertex with every fit that covers it, as the authors' program
             does, instead of leaving out the fits of curve points that grew far past their
             neighbours' (more than 8 times their curve partners' fits + 16 points: open ends

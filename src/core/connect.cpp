@@ -102,6 +102,43 @@ bool holds_foreign_clean_curve(const ConnectState& st, std::uint32_t p) {
   return false;
 }
 
+/// Options::spare_clean_curves, for a new conforming fit of p that is not clean, where p has no
+/// link or is the linked end of a smooth chain (ends_smooth_chain()): true when at least
+/// kSmoothFitShare of the fitted points are noise-free (SmoothNearest::yes) and one of them is a
+/// curve point off p's chain, which F6 would cut once p links (docs/algorithm.md "Points beside
+/// noise-free curves").
+bool holds_smooth_curve(ConnectState& st, std::uint32_t p) {
+  const PointFit& f = st.fit[p];
+  const auto members = f.side.all();
+  // A noisy fit fails the share within its first half or so.
+  const auto rough_limit = static_cast<std::size_t>((1.0 - kSmoothFitShare) * static_cast<double>(members.size()));
+  std::size_t rough = 0;
+  bool curve = false;
+  for (std::uint32_t y : members) {
+    if (st.smooth_nearest_cached(y) != SmoothNearest::yes) {
+      if (++rough > rough_limit) return false;
+      continue;
+    }
+    curve |= is_on_curve(st.state[y]);
+  }
+  if (!curve) return false;
+  if (st.degree(p) == 0) return true;
+  if (st.degree(p) != 1 || !ends_smooth_chain(st, p)) return false;
+  for (int i = 0; i < 2; ++i) {
+    const auto list = f.side[i];
+    // The chain on side i starts at the partner in that list, if it is there.
+    int slot = -1;
+    for (int t = 0; t < 2; ++t)
+      if (st.links[p][t] != kNone && st.side_in(p, st.links[p][t]) == i) slot = t;
+    const std::uint32_t walked = slot >= 0 ? mark_chain(st, p, slot, list) : st.chain_marks.fresh();
+    for (std::uint32_t y : list)
+      if (is_on_curve(st.state[y]) && !st.chain_marks.has(y, walked) &&
+          st.smooth_nearest_cached(y) == SmoothNearest::yes)
+        return true;
+  }
+  return false;
+}
+
 /// F: UpdateFarthestConsistentNeighbors and the rules that follow it (§5.4 F1-F7).
 void update_links(ConnectState& st, std::uint32_t p) {
   const std::uint32_t cand[2] = {farthest_consistent_neighbour(st, p, 0),
@@ -655,6 +692,13 @@ void visit(ConnectState& st, std::uint32_t p) {
       st.state[p] == State::conforming && st.degree(p) > 0 &&
       st.fit[p].size() >= kCleanFitMinSize && !is_clean_fit(st.fit[p], st.points, p) &&
       holds_foreign_clean_curve(st, p))
+    st.set_state(p, State::nonconforming);
+  // Nor a point without links, or the linked end of a smooth chain, that would cut a noise-free
+  // curve where most of its fit is noise-free samples (docs/algorithm.md "Points beside
+  // noise-free curves").
+  if (grew && st.spare_clean_curves && st.state[p] == State::conforming && st.degree(p) <= 1 &&
+      st.fit[p].size() >= kCleanFitMinSize && !is_clean_fit(st.fit[p], st.points, p) &&
+      holds_smooth_curve(st, p))
     st.set_state(p, State::nonconforming);
   // Nor (docs/algorithm.md "Fits across noise-free curves") a fit of noise-free samples of more
   // than one curve: F5 and F6 would remove and cut them. J keeps the last fit.

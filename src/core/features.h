@@ -52,6 +52,11 @@ bool fit_blends_smooth_curves(ConnectState& st, std::uint32_t p);
 inline constexpr std::size_t kBlendFitMinSize = 6;
 inline constexpr double kBlendResidual = 0.5;
 inline constexpr double kBlendSmoothShare = 0.25;
+/// The share of noise-free points (SmoothNearest::yes) in a fit at which a point without links, or
+/// the linked end of a smooth chain, does not take it if it would cut a noise-free curve
+/// (connect.cpp, holds_smooth_curve(); docs/algorithm.md "Points beside noise-free curves"). At
+/// 0.25 a drawing sampled with noise of an eighth of its spacing lost 18 % of its coverage.
+inline constexpr double kSmoothFitShare = 0.5;
 
 /// Whether the linked open end p lies on the smooth continuation of its own chain: p and the next
 /// kChainEndSamples points along its links make a fit (§3) that none of them is farther from than
