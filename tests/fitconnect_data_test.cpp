@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <initializer_list>
 #include <map>
 #include <set>
 #include <string>
@@ -438,6 +439,27 @@ std::vector<Point> eps_sampling(const GroundTruth& truth, double eps, std::uint6
   return sample_truth(truth, sampling).points;
 }
 
+/// Reconstructs the ε-samplings of `truth` for each of `epsilons` and seeds 1-5, checks each
+/// result's guarantees, coverage >= `each` and precision >= 0.99, and returns the mean coverage.
+double mean_coverage_of_eps_samplings(const GroundTruth& truth, std::initializer_list<double> epsilons,
+                                      double each) {
+  double total = 0.0;
+  std::size_t runs = 0;
+  for (double eps : epsilons) {
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      const auto pts = eps_sampling(truth, eps, seed);
+      const Result r = reconstruct(pts);
+      EXPECT_EQ(check_manifold(r, pts.size()), "") << "eps " << eps << " seed " << seed;
+      const Evaluation e = evaluate(r, truth.curves);
+      EXPECT_GE(e.coverage, each) << "eps " << eps << " seed " << seed;
+      EXPECT_GE(e.precision, 0.99) << "eps " << eps << " seed " << seed;
+      total += e.coverage;
+      ++runs;
+    }
+  }
+  return total / static_cast<double>(runs);
+}
+
 TEST(SharedDrawings, NoiseFreeSamplingsOfF1SettleFarBelowThePassCap) {
   REQUIRE_DATA(path, "svg/f1.svg");
   const GroundTruth truth = drawing(path);
@@ -460,22 +482,7 @@ TEST(SharedDrawings, NoiseFreeSamplingsOfF1SettleFarBelowThePassCap) {
 // partner's chain (settle_smooth_end()), seed 4 kept 0.976 of its strokes.
 TEST(SharedDrawings, ShortStrokesOfF3KeepTheirSamples) {
   REQUIRE_DATA(path, "svg/f3.svg");
-  const GroundTruth truth = drawing(path);
-  double total = 0.0;
-  std::size_t runs = 0;
-  for (double eps : {0.1, 0.3, 0.5}) {
-    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-      const auto pts = eps_sampling(truth, eps, seed);
-      const Result r = reconstruct(pts);
-      ASSERT_EQ(check_manifold(r, pts.size()), "") << "eps " << eps << " seed " << seed;
-      const Evaluation e = evaluate(r, truth.curves);
-      EXPECT_GE(e.coverage, 0.99) << "eps " << eps << " seed " << seed;
-      EXPECT_GE(e.precision, 0.99) << "eps " << eps << " seed " << seed;
-      total += e.coverage;
-      ++runs;
-    }
-  }
-  EXPECT_GE(total / static_cast<double>(runs), 0.998);
+  EXPECT_GE(mean_coverage_of_eps_samplings(drawing(path), {0.1, 0.3, 0.5}, 0.99), 0.998);
 }
 
 // Noise-free ε-samplings of the shared drawing f1, whose strokes end on others or leave them
@@ -488,22 +495,7 @@ TEST(SharedDrawings, ShortStrokesOfF3KeepTheirSamples) {
 // its bottom off).
 TEST(SharedDrawings, StrokesOfF1KeepTheirSamplesAtJunctions) {
   REQUIRE_DATA(path, "svg/f1.svg");
-  const GroundTruth truth = drawing(path);
-  double total = 0.0;
-  std::size_t runs = 0;
-  for (double eps : {0.3, 0.5}) {
-    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-      const auto pts = eps_sampling(truth, eps, seed);
-      const Result r = reconstruct(pts);
-      ASSERT_EQ(check_manifold(r, pts.size()), "") << "eps " << eps << " seed " << seed;
-      const Evaluation e = evaluate(r, truth.curves);
-      EXPECT_GE(e.coverage, 0.995) << "eps " << eps << " seed " << seed;
-      EXPECT_GE(e.precision, 0.99) << "eps " << eps << " seed " << seed;
-      total += e.coverage;
-      ++runs;
-    }
-  }
-  EXPECT_GE(total / static_cast<double>(runs), 0.999);
+  EXPECT_GE(mean_coverage_of_eps_samplings(drawing(path), {0.3, 0.5}, 0.995), 0.999);
 }
 
 }  // namespace

@@ -83,12 +83,11 @@ void purge(ConnectState& st, std::uint32_t x, int s) {
 /// Options::spare_clean_curves, for a linked p whose new conforming fit is not clean: true when
 /// that fit holds a curve point with a clean fit that is not on p's chain on its side, which F6
 /// would cut (docs/algorithm.md "Clean curves").
-bool holds_foreign_clean_curve(const ConnectState& st, std::uint32_t p) {
+/// Whether p's fit holds a point y off p's chain on its side (Chain(p, s), walked from the partner
+/// in that list) for which `wanted(y)` holds.
+template <typename Wanted>
+bool holds_off_chain(const ConnectState& st, std::uint32_t p, Wanted&& wanted) {
   const PointFit& f = st.fit[p];
-  // Most fits hold no clean curve point at all: one pass over bytes decides that.
-  bool any = false;
-  for (std::uint32_t y : f.side.all()) any |= st.clean_fixed[y] != 0;
-  if (!any) return false;
   for (int i = 0; i < 2; ++i) {
     const auto list = f.side[i];
     // The chain on side i starts at the partner in that list (F4 puts it in slot i after F).
@@ -97,9 +96,16 @@ bool holds_foreign_clean_curve(const ConnectState& st, std::uint32_t p) {
       if (st.links[p][t] != kNone && st.side_in(p, st.links[p][t]) == i) slot = t;
     const std::uint32_t walked = slot >= 0 ? mark_chain(st, p, slot, list) : st.chain_marks.fresh();
     for (std::uint32_t y : list)
-      if (st.clean_fixed[y] && !st.chain_marks.has(y, walked)) return true;
+      if (!st.chain_marks.has(y, walked) && wanted(y)) return true;
   }
   return false;
+}
+
+bool holds_foreign_clean_curve(const ConnectState& st, std::uint32_t p) {
+  // Most fits hold no clean curve point at all: one pass over bytes decides that.
+  bool any = false;
+  for (std::uint32_t y : st.fit[p].side.all()) any |= st.clean_fixed[y] != 0;
+  return any && holds_off_chain(st, p, [&](std::uint32_t y) { return st.clean_fixed[y] != 0; });
 }
 
 /// Options::spare_clean_curves, for a new conforming fit of p that is not clean, where p has no
@@ -108,8 +114,7 @@ bool holds_foreign_clean_curve(const ConnectState& st, std::uint32_t p) {
 /// curve point off p's chain, which F6 would cut once p links (docs/algorithm.md "Points beside
 /// noise-free curves").
 bool holds_smooth_curve(ConnectState& st, std::uint32_t p) {
-  const PointFit& f = st.fit[p];
-  const auto members = f.side.all();
+  const auto members = st.fit[p].side.all();
   // A noisy fit fails the share within its first half or so.
   const auto rough_limit = static_cast<std::size_t>((1.0 - kSmoothFitShare) * static_cast<double>(members.size()));
   std::size_t rough = 0;
@@ -124,19 +129,9 @@ bool holds_smooth_curve(ConnectState& st, std::uint32_t p) {
   if (!curve) return false;
   if (st.degree(p) == 0) return true;
   if (st.degree(p) != 1 || !ends_smooth_chain(st, p)) return false;
-  for (int i = 0; i < 2; ++i) {
-    const auto list = f.side[i];
-    // The chain on side i starts at the partner in that list, if it is there.
-    int slot = -1;
-    for (int t = 0; t < 2; ++t)
-      if (st.links[p][t] != kNone && st.side_in(p, st.links[p][t]) == i) slot = t;
-    const std::uint32_t walked = slot >= 0 ? mark_chain(st, p, slot, list) : st.chain_marks.fresh();
-    for (std::uint32_t y : list)
-      if (is_on_curve(st.state[y]) && !st.chain_marks.has(y, walked) &&
-          st.smooth_nearest_cached(y) == SmoothNearest::yes)
-        return true;
-  }
-  return false;
+  return holds_off_chain(st, p, [&](std::uint32_t y) {
+    return is_on_curve(st.state[y]) && st.smooth_nearest_cached(y) == SmoothNearest::yes;
+  });
 }
 
 /// F: UpdateFarthestConsistentNeighbors and the rules that follow it (§5.4 F1-F7).
