@@ -80,9 +80,6 @@ void purge(ConnectState& st, std::uint32_t x, int s) {
     if (is_on_curve(st.state[y])) unlink_all(st, y);  // an earlier cut may have freed it already
 }
 
-/// Options::spare_clean_curves, for a linked p whose new conforming fit is not clean: true when
-/// that fit holds a curve point with a clean fit that is not on p's chain on its side, which F6
-/// would cut (docs/algorithm.md "Clean curves").
 /// Whether p's fit holds a point y off p's chain on its side (Chain(p, s), walked from the partner
 /// in that list) for which `wanted(y)` holds.
 template <typename Wanted>
@@ -101,6 +98,9 @@ bool holds_off_chain(const ConnectState& st, std::uint32_t p, Wanted&& wanted) {
   return false;
 }
 
+/// Options::spare_clean_curves, for a linked p whose new conforming fit is not clean: true when
+/// that fit holds a curve point with a clean fit that is not on p's chain on its side, which F6
+/// would cut (docs/algorithm.md "Clean curves").
 bool holds_foreign_clean_curve(const ConnectState& st, std::uint32_t p) {
   // Most fits hold no clean curve point at all: one pass over bytes decides that.
   bool any = false;

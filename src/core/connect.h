@@ -220,7 +220,8 @@ struct ConnectState {
   [[nodiscard]] SmoothNearest smooth_nearest_cached(std::uint32_t p);
   /// Fills smooth_nearest for p from its new fit if that is the fit of p and its
   /// kChainEndSamples nearest (K(p) of that size), the same fit nearest_fit_residual() makes: on
-  /// noisy inputs almost every sample passes that size, and fit_blends_smooth_curves() asks them all.
+  /// noisy inputs almost every sample passes that size, and fit_blends_smooth_curves() and
+  /// holds_smooth_curve() ask the class of every fitted point.
   void note_nearest_fit(std::uint32_t p);
   std::vector<std::uint8_t> smooth_nearest;
   /// Termini woken by a blocked open end (unblock_open_end()), each with that end: they grow at
