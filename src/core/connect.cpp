@@ -115,23 +115,12 @@ bool holds_foreign_clean_curve(const ConnectState& st, std::uint32_t p) {
 /// noise-free curves").
 bool holds_smooth_curve(ConnectState& st, std::uint32_t p) {
   const auto members = st.fit[p].side.all();
-  // A noisy fit fails the share within its first half or so.
-  const auto rough_limit = static_cast<std::size_t>((1.0 - kSmoothFitShare) * static_cast<double>(members.size()));
-  std::size_t rough = 0;
-  bool curve = false;
-  for (std::uint32_t y : members) {
-    if (st.smooth_nearest_cached(y) != SmoothNearest::yes) {
-      if (++rough > rough_limit) return false;
-      continue;
-    }
-    curve |= is_on_curve(st.state[y]);
-  }
-  if (!curve) return false;
-  if (st.degree(p) == 0) return true;
-  if (st.degree(p) != 1 || !ends_smooth_chain(st, p)) return false;
-  return holds_off_chain(st, p, [&](std::uint32_t y) {
+  if (!noise_free_share_at_least(st, members, kSmoothFitShare)) return false;
+  auto smooth_curve_point = [&](std::uint32_t y) {
     return is_on_curve(st.state[y]) && st.smooth_nearest_cached(y) == SmoothNearest::yes;
-  });
+  };
+  if (st.degree(p) == 0) return std::any_of(members.begin(), members.end(), smooth_curve_point);
+  return st.degree(p) == 1 && ends_smooth_chain(st, p) && holds_off_chain(st, p, smooth_curve_point);
 }
 
 /// F: UpdateFarthestConsistentNeighbors and the rules that follow it (§5.4 F1-F7).

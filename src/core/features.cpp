@@ -126,10 +126,16 @@ bool fit_blends_smooth_curves(ConnectState& st, std::uint32_t p) {
     return false;
   const auto members = f.side.all();
   const double d1 = distance(st.points[p], st.points[st.knn[p][0]]);
-  if (!(residuals(f.circle, st.points, members).max_abs > kBlendResidual * d1)) return false;
-  std::size_t smooth = 0;
-  for (std::uint32_t q : members) smooth += st.smooth_nearest_cached(q) == SmoothNearest::yes;
-  return static_cast<double>(smooth) >= kBlendSmoothShare * static_cast<double>(members.size());
+  return residuals(f.circle, st.points, members).max_abs > kBlendResidual * d1 &&
+         noise_free_share_at_least(st, members, kBlendSmoothShare);
+}
+
+bool noise_free_share_at_least(ConnectState& st, std::span<const std::uint32_t> fitted, double share) {
+  const auto rough_limit = static_cast<std::size_t>((1.0 - share) * static_cast<double>(fitted.size()));
+  std::size_t rough = 0;
+  for (std::uint32_t q : fitted)
+    if (st.smooth_nearest_cached(q) != SmoothNearest::yes && ++rough > rough_limit) return false;
+  return true;
 }
 
 namespace {

@@ -49,6 +49,9 @@ inline constexpr std::size_t kNoisierEndFitMinOff = 4;
 /// kBlendSmoothShare of the fitted points pass the same smoothness test as p: noise-free samples,
 /// not noise, for which a single smooth sample is chance.
 bool fit_blends_smooth_curves(ConnectState& st, std::uint32_t p);
+/// Whether at least `share` of `fitted` are noise-free (SmoothNearest::yes). Stops once more than
+/// the rest are not: a noisy fit fails within its first part.
+bool noise_free_share_at_least(ConnectState& st, std::span<const std::uint32_t> fitted, double share);
 inline constexpr std::size_t kBlendFitMinSize = 6;
 inline constexpr double kBlendResidual = 0.5;
 inline constexpr double kBlendSmoothShare = 0.25;
