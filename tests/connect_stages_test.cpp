@@ -569,6 +569,49 @@ TEST(SmoothChainEnd, TheEndOfAnArcContinuesItAnOutlierOrAZigzagDoesNot) {
   EXPECT_FALSE(ends_smooth_chain(st, 1));
 }
 
+// is_isolated_sample() (features.h): a sample many spacings off a curve is isolated; the curve's
+// own samples are not, nor a sample alone in a gap of the curve, nor one with a duplicate; close
+// pairs along the curve do not make the curve's spacing look smaller than it is.
+TEST(IsolatedSample, AnOutlierBesideACurveIsIsolatedItsOwnSamplesAreNot) {
+  auto line_with = [](bool paired) {
+    std::vector<Point> pts;
+    for (int i = 0; i < 40; ++i) {
+      pts.push_back({static_cast<double>(i), 0.05 * std::sin(1.7 * i)});  // a noisy line, spacing 1
+      if (paired) pts.push_back({i + 0.02, 0.05 * std::sin(1.7 * i) + 0.01});
+    }
+    return pts;
+  };
+  for (bool paired : {false, true}) {
+    std::vector<Point> pts = line_with(paired);
+    const auto line = static_cast<std::uint32_t>(pts.size());
+    pts.push_back({20.5, 10.0});  // 10 spacings off: its 8 nearest have spacing 2 (1 with pairs)
+    // 3 spacings off: within 4 times their spacing (2, or 1 with pairs; their nearest
+    // neighbours' distance would be 0.02 with pairs, and this sample 150 times that).
+    pts.push_back({10.5, 3.0});
+    NeighborIndex index(pts);
+    EXPECT_TRUE(is_isolated_sample(index, line)) << "paired " << paired;
+    EXPECT_FALSE(is_isolated_sample(index, line + 1)) << "paired " << paired;
+    for (std::uint32_t i = 0; i < line; ++i) EXPECT_FALSE(is_isolated_sample(index, i)) << i;
+  }
+  // A sample alone in the middle of a gap of 10 spacings lies 5 from either side, and its
+  // neighbours' spacing (4 samples to one side) is 4: not isolated. Nor one with a duplicate.
+  std::vector<Point> pts;
+  for (int i = 0; i < 20; ++i) pts.push_back({static_cast<double>(i), 0.0});
+  for (int i = 30; i < 50; ++i) pts.push_back({static_cast<double>(i), 0.0});
+  const auto gap = static_cast<std::uint32_t>(pts.size());
+  pts.push_back({24.0, 0.0});
+  pts.push_back({20.5, 30.0});
+  pts.push_back({20.5, 30.0});  // an outlier and its duplicate
+  NeighborIndex index(pts);
+  EXPECT_FALSE(is_isolated_sample(index, gap));
+  EXPECT_FALSE(is_isolated_sample(index, gap + 1));
+  EXPECT_FALSE(is_isolated_sample(index, gap + 2));
+  // Fewer than 9 samples: too few to tell.
+  const std::vector<Point> few = {{0, 0}, {1, 0}, {2, 0}, {3, 0}, {1.5, 20}};
+  NeighborIndex small(few);
+  EXPECT_FALSE(is_isolated_sample(small, 4));
+}
+
 // unblock_open_end() (features.h) on a hand-made state: an open end p on a noisy arc of radius 10,
 // linked on its L0 side; on its free side a closed loop of four curve points and, beyond it, a
 // terminus whose own fit does not reach p.

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <numeric>
 #include <random>
@@ -871,3 +872,69 @@ TEST(FitConnect, ExtremeMagnitudesGiveTheSameCurve) {
 }
 
 }  // namespace
+
+/// Brute force: p's nearest neighbour lies more than 4 times farther than the median, over its 8
+/// nearest, of each one's distance to its own 4th nearest (is_isolated_sample(), features.h).
+bool isolated_by_brute_force(const std::vector<Point>& pts, std::uint32_t p) {
+  auto nearest = [&](std::uint32_t q, std::size_t k) {
+    std::vector<std::pair<double, std::uint32_t>> d;
+    for (std::uint32_t i = 0; i < pts.size(); ++i)
+      if (i != q) d.push_back({std::hypot(pts[i].x - pts[q].x, pts[i].y - pts[q].y), i});
+    std::sort(d.begin(), d.end());
+    d.resize(k);
+    return d;
+  };
+  const auto near = nearest(p, 8);
+  std::vector<double> spacing;
+  for (const auto& [dist, q] : near) spacing.push_back(nearest(q, 4).back().first);
+  std::sort(spacing.begin(), spacing.end());
+  return spacing[4] > 0 && near[0].first > 4 * spacing[4];
+}
+
+// Outliers spread over the box of a noisy closed curve (5 %, the curve moved by up to 1 % of the
+// box's diagonal). Where a gap opens in the curve, an outlier beyond it can take the two ends as
+// the runs of a sharp corner (§4.3: they leave its neighbourhood disc less than 60 degrees
+// apart) and join them by two long edges. An isolated sample is no corner (is_isolated_sample(),
+// Options::remove_fit_outliers); REF's rules let outliers be corners.
+TEST(FitConnect, IsolatedOutliersAreNotSharpCorners) {
+  std::size_t corners = 0, isolated_corners = 0, outlier_corners = 0;
+  std::size_t ref_isolated_corners = 0, ref_outlier_corners = 0, outliers_on_curves = 0,
+              ref_outliers_on_curves = 0;
+  for (ShapeKind kind : {ShapeKind::circle, ShapeKind::ellipse}) {
+    ShapeSpec spec;
+    spec.kind = kind;
+    const GroundTruth truth = make_shape(spec);
+    for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+      SampleOptions sampling;
+      sampling.count = 2000;
+      sampling.noise = parse_amount("0.01diag");
+      sampling.outliers = 0.05;
+      sampling.seed = seed;
+      const SampleSet set = sample_truth(truth, sampling);
+      Options ref;
+      ref.remove_fit_outliers = false;
+      const Result r = reconstruct(set.points), r_ref = reconstruct(set.points, ref);
+      const std::string at = to_string(kind) + " seed " + std::to_string(seed);
+      ASSERT_EQ(check_manifold(r, set.points.size()), "") << at;
+      ASSERT_EQ(check_manifold(r_ref, set.points.size()), "") << at;
+      auto count = [&](const Result& res, std::size_t& isolated, std::size_t& outlier, std::size_t& on) {
+        for (std::uint32_t i = 0; i < set.points.size(); ++i) {
+          const bool is_outlier = set.curve[i] == CurveMatch::none;
+          if (res.samples[i].kind != SampleClass::removed && is_outlier) ++on;
+          if (res.samples[i].kind != SampleClass::corner) continue;
+          if (&res == &r) ++corners;
+          isolated += isolated_by_brute_force(set.points, i) ? 1 : 0;
+          outlier += is_outlier ? 1 : 0;
+        }
+      };
+      count(r, isolated_corners, outlier_corners, outliers_on_curves);
+      count(r_ref, ref_isolated_corners, ref_outlier_corners, ref_outliers_on_curves);
+    }
+  }
+  std::printf("corners %zu, isolated %zu (REF's rules %zu), at outliers %zu (%zu); outliers on curves %zu (%zu)\n",
+              corners, isolated_corners, ref_isolated_corners, outlier_corners, ref_outlier_corners,
+              outliers_on_curves, ref_outliers_on_curves);
+  EXPECT_EQ(isolated_corners, 0u);
+  EXPECT_GE(ref_isolated_corners, 3u);
+  EXPECT_LT(outlier_corners, ref_outlier_corners);
+}

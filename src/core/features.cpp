@@ -357,6 +357,22 @@ bool segments_intersect(Point a, Point b, Point c, Point d) {
   return false;
 }
 
+bool is_isolated_sample(const NeighborIndex& index, std::uint32_t p) {
+  const std::span<const Point> pts = index.points();
+  std::array<std::uint32_t, kIsolationNeighbours> near{};
+  const std::size_t m = index.nearest_others(p, kIsolationNeighbours, near);
+  if (m < kIsolationNeighbours) return false;  // too few samples to tell
+  std::array<double, kIsolationNeighbours> spacing{};
+  for (std::size_t j = 0; j < m; ++j) {
+    std::array<std::uint32_t, kIsolationSpacingRank> theirs{};
+    const std::size_t c = index.nearest_others(near[j], kIsolationSpacingRank, theirs);
+    spacing[j] = c > 0 ? distance(pts[near[j]], pts[theirs[c - 1]]) : 0.0;
+  }
+  std::nth_element(spacing.begin(), spacing.begin() + m / 2, spacing.begin() + m);
+  const double median = spacing[m / 2];
+  return median > 0.0 && distance(pts[p], pts[near[0]]) > kIsolationRatio * median;
+}
+
 bool try_sharp_corner(ConnectState& st, std::uint32_t p) {
   const PointFit& f = st.fit[p];
   const auto pts = st.points;
@@ -464,6 +480,10 @@ bool try_sharp_corner(ConnectState& st, std::uint32_t p) {
       if (distance(pts[p], pts[r.front()]) > kCornerEdgeMaxRatio * longest) return false;
     }
   }
+
+  // 3''. No isolated sample is a corner (a deviation from REF, docs/algorithm.md "Isolated samples
+  // are not corners"): an outlier between the ends of a gap would join them by two long edges.
+  if (st.remove_fit_outliers && is_isolated_sample(st.index, p)) return false;
 
   // 4. Crossing test: the new edges p-f_R must not cross existing edges near p.
   auto linkable = [&](std::uint32_t x) {

@@ -2,6 +2,7 @@
 // ALGORITHM.md §5.4 B, D, E, H and §6.1-6.2.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <span>
 
@@ -122,12 +123,28 @@ bool unblock_open_end(ConnectState& st, std::uint32_t p);
 /// A deviation from REF (Options::spare_clean_curves, docs/algorithm.md "Clean curves"): where
 /// p's neighbourhood holds a clean curve point, no new corner edge may be longer than
 /// kCornerEdgeMaxRatio times the longest edge of its run in the neighbourhood (its exit edge
-/// included).
+/// included). Another (Options::remove_fit_outliers): an isolated p (is_isolated_sample()) is
+/// not a corner.
 bool try_sharp_corner(ConnectState& st, std::uint32_t p);
 /// Beside noise-free curves a corner's edges are about as long as its runs' own: an edge far
 /// longer joins the far end of a branch to another branch across the neighbourhood disc (at a
 /// T-junction, a bar's end to the foot of the stem), not two runs that meet at p.
 inline constexpr double kCornerEdgeMaxRatio = 3.0;
+
+/// Whether sample p is isolated: its nearest neighbour lies more than kIsolationRatio times
+/// farther than the median, over p's kIsolationNeighbours nearest samples, of each one's distance
+/// to its own kIsolationSpacingRank-th nearest (their local spacing, which a pair of close samples
+/// does not shrink). A sample of a curve, noisy or not, lies within its neighbours' spacing; an
+/// outlier beside a curve lies many spacings off it. try_sharp_corner() makes no such p a corner
+/// (a deviation from REF, Options::remove_fit_outliers; docs/algorithm.md "Isolated samples are
+/// not corners"). Duplicates make no sample isolated.
+bool is_isolated_sample(const NeighborIndex& index, std::uint32_t p);
+/// Of the corners tried on the shared files, the ones that pass the angle test lie within 1.7
+/// of their neighbours' spacing, on 124 noisy samplings of the shared drawings within 3.1; of
+/// those beside curves with outliers, the outliers' median is 4.4 (docs/algorithm.md).
+inline constexpr double kIsolationRatio = 4.0;
+inline constexpr std::size_t kIsolationNeighbours = 8;
+inline constexpr std::size_t kIsolationSpacingRank = 4;
 
 /// Closed-segment intersection (touching counts; parallel segments only if collinear and
 /// overlapping — the fix of REF's test, ALGORITHM.md §6.2 step 4).
