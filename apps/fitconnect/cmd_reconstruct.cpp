@@ -326,9 +326,11 @@ Action add_reconstruct_command(CLI::App& app) {
                "Keep a point that lies far outside its own fitted circle (more than 10 times "
                "farther than the median of its 31 or more fitted neighbours), as the authors' "
                "program does, instead of removing it as an outlier: it may conform, link and cut "
-               "the curve beside it, or grow into a curve of outliers. For comparisons with REF; "
-               "the same result on the paper's data, a quarter of a dense curve lost beside 1 % "
-               "outliers.");
+               "the curve beside it, or grow into a curve of outliers; and let an isolated point "
+               "(its nearest neighbour more than 4 times its neighbours' spacing away) become a "
+               "sharp corner, which joins the ends of a gap in a curve through it. For comparisons "
+               "with REF; the same result on the paper's data, a quarter of a dense curve lost "
+               "beside 1 % outliers.");
   sub->add_flag("--ref-end-fits", args->ref_end_fits,
                "Let a linked open curve end take a larger fit that conforms only by reaching over "
                "another stretch of curve (of 32 points or more, 4 of them more than 3 times as far "

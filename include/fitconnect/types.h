@@ -74,7 +74,11 @@ struct Options {
   /// the circle than the median of its 31 or more fitted neighbours (docs/algorithm.md "Outliers
   /// of their own fit"). REF lets such an outlier beside a curve conform (its projection lies
   /// inside the arc), link and cut the curve, and outliers that linked among themselves grow into
-  /// curves of their own; never the case on the paper's data (no shared file changes).
+  /// curves of their own; never the case on the paper's data (no shared file changes). Nor is an
+  /// isolated point a sharp corner: one whose nearest neighbour lies more than 4 times farther
+  /// than its 8 nearest neighbours' spacing (the median of their distances to their 4th
+  /// nearest); REF lets an outlier beyond a gap in a curve join the gap's ends as a corner
+  /// (docs/algorithm.md "Isolated samples are not corners"; no shared file changes either).
   /// false: REF's rules (for comparison).
   bool remove_fit_outliers = true;
   /// Do not let a linked open end take a larger fit that conforms only by reaching over another

@@ -164,9 +164,11 @@ def reconstruct(
         ref_outliers: keep a point that lies far outside its own fitted circle (more than 10
             times farther than the median of its 31 or more fitted neighbours), as the authors'
             program does, instead of removing it as an outlier: it may conform, link and cut the
-            curve beside it, or grow into a curve of outliers. For comparisons with REF: the same
-            result on the paper's data; beside 1 % outliers a dense curve loses about a quarter
-            of its samples.
+            curve beside it, or grow into a curve of outliers; and let an isolated point (its
+            nearest neighbour more than 4 times its neighbours' spacing away) become a sharp
+            corner, joining the ends of a gap in a curve through it. For comparisons with REF:
+            the same result on the paper's data; beside 1 % outliers a dense curve loses about a
+            quarter of its samples.
         ref_end_fits: let a linked open curve end take a larger fit that conforms only by
             reaching over another stretch of curve (32 points or more, 4 of them more than 3
             times as far off as the noise of its last conforming fit), as the authors' program
