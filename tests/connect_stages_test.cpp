@@ -612,6 +612,33 @@ TEST(IsolatedSample, AnOutlierBesideACurveIsIsolatedItsOwnSamplesAreNot) {
   EXPECT_FALSE(is_isolated_sample(small, 4));
 }
 
+// The form for the visit loop reads the neighbour lists cached in K (prefetch_neighbours()) and
+// queries the tree only past them: the same answer for every sample, with or without the cache.
+TEST(IsolatedSample, TheCachedListsGiveTheTreesAnswer) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<Point> pts;
+  for (int i = 0; i < 600; ++i) {
+    const double t = 2 * std::numbers::pi * i / 600;
+    pts.push_back({std::cos(t) + 0.02 * u(rng), 0.5 * std::sin(t) + 0.02 * u(rng)});
+  }
+  for (int i = 0; i < 30; ++i) pts.push_back({u(rng), u(rng)});
+  pts.push_back(pts[5]);  // a duplicate
+  NeighborIndex index(pts);
+  ConnectState cold(index, make_schedule(Schedule::reference, pts.size(), 10));
+  ConnectState warm(index, make_schedule(Schedule::reference, pts.size(), 10));
+  prefetch_neighbours(warm, 1);
+  std::size_t isolated = 0;
+  for (std::uint32_t p = 0; p < pts.size(); ++p) {
+    const bool oracle = is_isolated_sample(index, p);
+    EXPECT_EQ(is_isolated_sample(cold, p), oracle) << p;
+    EXPECT_EQ(is_isolated_sample(warm, p), oracle) << p;
+    isolated += oracle ? 1 : 0;
+  }
+  EXPECT_GT(isolated, 0u);  // some of the 30 outliers
+  EXPECT_LT(isolated, 31u);
+}
+
 // unblock_open_end() (features.h) on a hand-made state: an open end p on a noisy arc of radius 10,
 // linked on its L0 side; on its free side a closed loop of four curve points and, beyond it, a
 // terminus whose own fit does not reach p.

@@ -357,20 +357,43 @@ bool segments_intersect(Point a, Point b, Point c, Point d) {
   return false;
 }
 
-bool is_isolated_sample(const NeighborIndex& index, std::uint32_t p) {
-  const std::span<const Point> pts = index.points();
-  std::array<std::uint32_t, kIsolationNeighbours> near{};
-  const std::size_t m = index.nearest_others(p, kIsolationNeighbours, near);
-  if (m < kIsolationNeighbours) return false;  // too few samples to tell
+namespace {
+
+/// is_isolated_sample(), with `nearest(q, k, out)` giving q's first k neighbours (nearest first,
+/// as NeighborIndex::nearest_others()) through `out` and returning how many there are.
+template <typename Nearest>
+bool isolated(std::span<const Point> pts, std::uint32_t p, Nearest&& nearest) {
+  std::array<std::uint32_t, kIsolationNeighbours> buffer{};
+  const std::span<const std::uint32_t> near = nearest(p, kIsolationNeighbours, buffer);
+  if (near.size() < kIsolationNeighbours) return false;  // too few samples to tell
   std::array<double, kIsolationNeighbours> spacing{};
-  for (std::size_t j = 0; j < m; ++j) {
-    std::array<std::uint32_t, kIsolationSpacingRank> theirs{};
-    const std::size_t c = index.nearest_others(near[j], kIsolationSpacingRank, theirs);
-    spacing[j] = c > 0 ? distance(pts[near[j]], pts[theirs[c - 1]]) : 0.0;
+  for (std::size_t j = 0; j < near.size(); ++j) {
+    std::array<std::uint32_t, kIsolationNeighbours> theirs{};
+    const auto list = nearest(near[j], kIsolationSpacingRank, theirs);
+    spacing[j] = list.empty() ? 0.0 : distance(pts[near[j]], pts[list.back()]);
   }
+  const std::size_t m = near.size();
   std::nth_element(spacing.begin(), spacing.begin() + m / 2, spacing.begin() + m);
   const double median = spacing[m / 2];
   return median > 0.0 && distance(pts[p], pts[near[0]]) > kIsolationRatio * median;
+}
+
+}  // namespace
+
+bool is_isolated_sample(const NeighborIndex& index, std::uint32_t p) {
+  return isolated(index.points(), p, [&](std::uint32_t q, std::size_t k, std::span<std::uint32_t> out) {
+    return std::span<const std::uint32_t>(out.data(), index.nearest_others(q, k, out.first(k)));
+  });
+}
+
+bool is_isolated_sample(const ConnectState& st, std::uint32_t p) {
+  // The lists cached in K (every sample's first kPrefetched, prefetch_neighbours()) spare the
+  // tree queries: the same lists, in the same order.
+  return isolated(st.points, p, [&](std::uint32_t q, std::size_t k, std::span<std::uint32_t> out) {
+    const auto cached = st.knn[q].cached();
+    if (cached.size() >= k) return cached.first(k);
+    return std::span<const std::uint32_t>(out.data(), st.index.nearest_others(q, k, out.first(k)));
+  });
 }
 
 bool try_sharp_corner(ConnectState& st, std::uint32_t p) {
@@ -483,7 +506,7 @@ bool try_sharp_corner(ConnectState& st, std::uint32_t p) {
 
   // 3''. No isolated sample is a corner (a deviation from REF, docs/algorithm.md "Isolated samples
   // are not corners"): an outlier between the ends of a gap would join them by two long edges.
-  if (st.remove_fit_outliers && is_isolated_sample(st.index, p)) return false;
+  if (st.remove_fit_outliers && is_isolated_sample(st, p)) return false;
 
   // 4. Crossing test: the new edges p-f_R must not cross existing edges near p.
   auto linkable = [&](std::uint32_t x) {

@@ -139,6 +139,8 @@ inline constexpr double kCornerEdgeMaxRatio = 3.0;
 /// (a deviation from REF, Options::remove_fit_outliers; docs/algorithm.md "Isolated samples are
 /// not corners"). Duplicates make no sample isolated.
 bool is_isolated_sample(const NeighborIndex& index, std::uint32_t p);
+/// The same, from the neighbour lists cached in st.knn where they are long enough.
+bool is_isolated_sample(const ConnectState& st, std::uint32_t p);
 /// Of the corners tried on the shared files, the ones that pass the angle test lie within 1.7
 /// of their neighbours' spacing, on 124 noisy samplings of the shared drawings within 3.1; of
 /// those beside curves with outliers, the outliers' median is 4.4 (docs/algorithm.md).
