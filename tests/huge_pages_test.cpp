@@ -232,6 +232,14 @@ TEST(ReserveHeap, FromTwoHundredThousandSamplesTheFirstPartIsFaultedInAheadOfUse
   while (!(resident(first).value_or(false) && resident(last).value_or(false)) &&
          std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  // An idle-priority thread gets no time while every core is busy (other processes): then the
+  // test cannot tell a slow helper from a missing one.
+  if (!(resident(first).value_or(false) && resident(last).value_or(false))) {
+    double load = 0.0;
+    if (std::ifstream("/proc/loadavg") >> load; load >= std::thread::hardware_concurrency())
+      GTEST_SKIP() << "every core was busy (load average " << load
+                   << "): the idle-priority helper had no time to fault the heap in";
+  }
   EXPECT_TRUE(resident(first).value_or(false)) << "the reserved heap was not faulted in";
   EXPECT_TRUE(resident(last).value_or(false)) << "the reserved heap was not faulted in";
   // Only about 400 bytes per sample: once the helper had time to go on, the end of the
