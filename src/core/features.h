@@ -142,8 +142,9 @@ bool is_isolated_sample(const NeighborIndex& index, std::uint32_t p);
 /// The same, from the neighbour lists cached in st.knn where they are long enough.
 bool is_isolated_sample(const ConnectState& st, std::uint32_t p);
 /// Of the corners tried on the shared files, the ones that pass the angle test lie within 1.7
-/// of their neighbours' spacing, on 124 noisy samplings of the shared drawings within 3.1; of
-/// those beside curves with outliers, the outliers' median is 4.4 (docs/algorithm.md).
+/// of their neighbours' spacing, on 124 noisy samplings of the shared drawings within 3.1; on
+/// shapes with outliers the curves' samples within 3.8, the outliers' median 4.8
+/// (docs/algorithm.md).
 inline constexpr double kIsolationRatio = 4.0;
 inline constexpr std::size_t kIsolationNeighbours = 8;
 inline constexpr std::size_t kIsolationSpacingRank = 4;
