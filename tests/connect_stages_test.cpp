@@ -639,6 +639,50 @@ TEST(IsolatedSample, TheCachedListsGiveTheTreesAnswer) {
   EXPECT_LT(isolated, 31u);
 }
 
+// drop_isolated_detours() (features.h) on a hand-made state: a noise-free line of 20 samples,
+// linked in order, passes on a detour an isolated sample p 10 spacings off it (between samples 9
+// and 10) and ends in another, q, 12 spacings beyond sample 19 on its continuation.
+TEST(IsolatedDetours, ACurveGivesUpADetourAndAnEndThroughIsolatedSamples) {
+  std::vector<Point> pts;
+  for (int i = 0; i < 20; ++i) pts.push_back({static_cast<double>(i), 0.0});
+  const std::uint32_t p = 20, q = 21;
+  pts.push_back({9.5, 10.0});
+  pts.push_back({31.0, 0.0});
+  NeighborIndex index(pts);
+  ConnectState st(index, make_schedule(Schedule::reference, pts.size(), 10));
+  for (std::uint32_t i = 0; i < pts.size(); ++i) {
+    st.knn[i].grow_to(index, i, pts.size() - 1);
+    st.fit[i] = make_fit(st.points, i, st.knn[i].list());
+  }
+  std::vector<std::uint32_t> chain;
+  for (std::uint32_t i = 0; i < 10; ++i) chain.push_back(i);
+  chain.push_back(p);
+  for (std::uint32_t i = 10; i < 20; ++i) chain.push_back(i);
+  chain.push_back(q);
+  for (std::size_t k = 0; k + 1 < chain.size(); ++k) {
+    const std::uint32_t x = chain[k], y = chain[k + 1];
+    auto slot = [&](std::uint32_t at, std::uint32_t other) {
+      const int s = st.side_in(at, other);
+      return s >= 0 && st.links[at][s] == kNone ? s : st.free_slot(at);
+    };
+    st.link(x, slot(x, y), y, slot(y, x));
+  }
+  for (std::uint32_t x : chain) st.set_state(x, st.degree(x) == 2 ? State::curve : State::terminus);
+  ASSERT_TRUE(is_isolated_sample(st, p));
+  ASSERT_TRUE(is_isolated_sample(st, q));
+  EXPECT_EQ(drop_isolated_detours(st), 2u);
+  EXPECT_EQ(st.state[p], State::removed);
+  EXPECT_EQ(st.state[q], State::removed);
+  EXPECT_EQ(st.degree(p) + st.degree(q), 0);
+  EXPECT_GE(st.slot_of(9, 10), 0);  // the line is whole again
+  EXPECT_GE(st.slot_of(10, 9), 0);
+  EXPECT_EQ(st.state[19], State::terminus);
+  EXPECT_EQ(st.state[9], State::curve);
+  for (std::uint32_t i = 0; i < 20; ++i) EXPECT_TRUE(is_consistent(st, i)) << i;
+  EXPECT_EQ(drop_isolated_detours(st), 0u);  // nothing left to drop
+  check_invariants(st, "the test");
+}
+
 // unblock_open_end() (features.h) on a hand-made state: an open end p on a noisy arc of radius 10,
 // linked on its L0 side; on its free side a closed loop of four curve points and, beyond it, a
 // terminus whose own fit does not reach p.

@@ -938,3 +938,61 @@ TEST(FitConnect, IsolatedOutliersAreNotSharpCorners) {
   EXPECT_GE(ref_isolated_corners, 3u);
   EXPECT_LT(outlier_corners, ref_outlier_corners);
 }
+
+// Open curves with outliers in their box (5 %, the curves moved by up to 0.5 % and 0.3 % of the
+// box's diagonal): an open end grows until its fit holds an outlier beyond it on its
+// continuation, which then conforms and links as the new end, many spacings away. After the
+// loop an isolated end is dropped (drop_isolated_detours(), Options::remove_fit_outliers): no
+// output curve ends in an isolated sample (checked by brute force); under REF's rules some do.
+TEST(FitConnect, OpenCurvesDoNotEndInIsolatedOutliers) {
+  std::size_t ends = 0, isolated_ends = 0, ref_isolated_ends = 0, detours = 0;
+  for (ShapeKind kind : {ShapeKind::sine, ShapeKind::spiral}) {
+    ShapeSpec spec;
+    spec.kind = kind;
+    const GroundTruth truth = make_shape(spec);
+    for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+      SampleOptions sampling;
+      sampling.count = kind == ShapeKind::sine ? 1000 : 3000;
+      sampling.noise = parse_amount(kind == ShapeKind::sine ? "0.005diag" : "0.003diag");
+      sampling.outliers = 0.05;
+      sampling.seed = seed;
+      const SampleSet set = sample_truth(truth, sampling);
+      Options ref;
+      ref.remove_fit_outliers = false;
+      const Result r = reconstruct(set.points), r_ref = reconstruct(set.points, ref);
+      const std::string at = to_string(kind) + " seed " + std::to_string(seed);
+      ASSERT_EQ(check_manifold(r, set.points.size()), "") << at;
+      ASSERT_EQ(check_manifold(r_ref, set.points.size()), "") << at;
+      auto count_ends = [&](const Result& res, std::size_t& isolated) {
+        for (const Curve& c : res.curves) {
+          if (c.closed) continue;
+          for (std::uint32_t e : {c.indices.front(), c.indices.back()}) {
+            if (&res == &r) ++ends;
+            isolated += isolated_by_brute_force(set.points, e) ? 1 : 0;
+          }
+        }
+      };
+      count_ends(r, isolated_ends);
+      count_ends(r_ref, ref_isolated_ends);
+      // Nor does a curve pass an isolated sample on a detour (its partners closer to each other
+      // than half its edges), unless Condition 4 forbade the bypass: rare, so counted.
+      for (const Curve& c : r.curves)
+        for (std::size_t k = 0; k < c.indices.size(); ++k) {
+          if (!c.closed && (k == 0 || k + 1 == c.indices.size())) continue;
+          const std::size_t m = c.indices.size();
+          const Point p = set.points[c.indices[k]], a = set.points[c.indices[(k + m - 1) % m]],
+                      b = set.points[c.indices[(k + 1) % m]];
+          const double ab = std::hypot(a.x - b.x, a.y - b.y);
+          if (ab < 0.5 * std::min(std::hypot(p.x - a.x, p.y - a.y), std::hypot(p.x - b.x, p.y - b.y)) &&
+              isolated_by_brute_force(set.points, c.indices[k]))
+            ++detours;
+        }
+    }
+  }
+  std::printf("open ends %zu, isolated %zu (REF's rules %zu); isolated detours %zu\n", ends,
+              isolated_ends, ref_isolated_ends, detours);
+  EXPECT_GE(ends, 32u);
+  EXPECT_EQ(isolated_ends, 0u);
+  EXPECT_GE(ref_isolated_ends, 3u);
+  EXPECT_LE(detours, 1u);
+}

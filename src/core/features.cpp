@@ -396,6 +396,73 @@ bool is_isolated_sample(const ConnectState& st, std::uint32_t p) {
   });
 }
 
+namespace {
+
+/// Relinks the detour a-p-b of the CURVE point p as a-b; undone (false) where a or b would then
+/// break Condition 4.
+bool bypass_detour(ConnectState& st, std::uint32_t p) {
+  const std::uint32_t a = st.links[p][0], b = st.links[p][1];
+  if (st.state[a] == State::corner || st.state[b] == State::corner || st.slot_of(a, b) >= 0) return false;
+  const int ja = st.slot_of(a, p), jb = st.slot_of(b, p);
+  st.links[a][ja] = b;
+  st.links[b][jb] = a;
+  st.links[p] = {kNone, kNone};
+  st.set_state(p, State::removed);  // off the curves, for Condition 4's walk
+  if (is_consistent(st, a) && is_consistent(st, b)) return true;
+  st.set_state(p, State::curve);
+  st.links[a][ja] = p;
+  st.links[b][jb] = p;
+  st.links[p] = {a, b};
+  return false;
+}
+
+/// Removes the TERMINUS p, and then its partner too while that is left without links or is an
+/// isolated end itself. Returns how many samples it removed.
+std::size_t drop_isolated_end(ConnectState& st, std::uint32_t p) {
+  std::size_t dropped = 0;
+  while (true) {
+    const int jp = st.links[p][0] != kNone ? 0 : 1;
+    const std::uint32_t q = st.links[p][jp];
+    if (st.state[q] == State::corner) return dropped;
+    const int jq = st.slot_of(q, p);
+    st.links[p][jp] = kNone;
+    st.links[q][jq] = kNone;
+    if (st.degree(q) == 1 && !is_consistent(st, q)) {
+      st.links[p][jp] = q;
+      st.links[q][jq] = p;
+      return dropped;
+    }
+    st.set_state(p, State::removed);
+    ++dropped;
+    if (st.degree(q) == 0) {
+      st.set_state(q, State::removed);
+      return dropped + 1;
+    }
+    st.set_state(q, State::terminus);
+    if (!is_isolated_sample(st, q)) return dropped;
+    p = q;
+  }
+}
+
+}  // namespace
+
+std::size_t drop_isolated_detours(ConnectState& st) {
+  std::size_t dropped = 0;
+  const auto pts = st.points;
+  for (std::uint32_t p = 0; p < st.size(); ++p) {
+    if (st.state[p] == State::curve) {
+      // The shape of a detour first: two distances, where the isolation test reads 9 lists.
+      const Point a = pts[st.links[p][0]], b = pts[st.links[p][1]];
+      const double ab = distance(a, b);
+      if (ab >= kDetourSpan * std::min(distance(pts[p], a), distance(pts[p], b))) continue;
+      if (is_isolated_sample(st, p) && bypass_detour(st, p)) ++dropped;
+    } else if (st.state[p] == State::terminus && is_isolated_sample(st, p)) {
+      dropped += drop_isolated_end(st, p);
+    }
+  }
+  return dropped;
+}
+
 bool try_sharp_corner(ConnectState& st, std::uint32_t p) {
   const PointFit& f = st.fit[p];
   const auto pts = st.points;

@@ -149,6 +149,18 @@ inline constexpr double kIsolationRatio = 4.0;
 inline constexpr std::size_t kIsolationNeighbours = 8;
 inline constexpr std::size_t kIsolationSpacingRank = 4;
 
+/// After the visit loop (Options::remove_fit_outliers; docs/algorithm.md "Isolated samples off
+/// the curves"): an isolated sample (is_isolated_sample()) that the curves pass through on a
+/// detour, a CURVE point whose partners lie closer to each other than half its edges to them,
+/// gives way to an edge between those partners; an isolated TERMINUS is removed, and its
+/// partner becomes the end (or goes too, if it is left without links or is isolated itself).
+/// Only where Condition 4 still holds for the partners; corners and their partners are left
+/// alone. Samples are taken in index order, so the result does not depend on threads. Returns
+/// how many samples it removed.
+std::size_t drop_isolated_detours(ConnectState& st);
+/// A detour's partners lie closer to each other than this share of its shorter edge.
+inline constexpr double kDetourSpan = 0.5;
+
 /// Closed-segment intersection (touching counts; parallel segments only if collinear and
 /// overlapping — the fix of REF's test, ALGORITHM.md §6.2 step 4).
 bool segments_intersect(Point a, Point b, Point c, Point d);

@@ -12,6 +12,7 @@
 
 #include "core/blend.h"
 #include "core/connect.h"
+#include "core/features.h"
 #include "core/pass_fits.h"
 #include "core/curves.h"
 #include "core/geometry.h"
@@ -128,6 +129,9 @@ Connection run_fitconnect(const NeighborIndex& index, const SpatialOrder& order,
     if (ahead) ahead->finish();
     st.ahead = nullptr;
   }
+  // Isolated samples the curves pass on detours or end in (docs/algorithm.md "Isolated samples off
+  // the curves"): after the loop, so the run is REF's.
+  if (st.remove_fit_outliers) drop_isolated_detours(st);
   check_invariants(st, "reconstruction");
   stats.passes = tile_phase.passes + st.pending->passes() - (st.counters.stalled ? 1 : 0);
   stats.visits = st.counters.visits;
