@@ -328,7 +328,8 @@ Action add_reconstruct_command(CLI::App& app) {
                "program does, instead of removing it as an outlier: it may conform, link and cut "
                "the curve beside it, or grow into a curve of outliers; and let an isolated point "
                "(its nearest neighbour more than 4 times its neighbours' spacing away) become a "
-               "sharp corner, which joins the ends of a gap in a curve through it. For comparisons "
+               "sharp corner, which joins the ends of a gap in a curve through it, the end of an "
+               "open curve, or a detour of a curve. For comparisons "
                "with REF; the same result on the paper's data, a quarter of a dense curve lost "
                "beside 1 % outliers.");
   sub->add_flag("--ref-end-fits", args->ref_end_fits,

@@ -79,6 +79,8 @@ struct Options {
   /// than its 8 nearest neighbours' spacing (the median of their distances to their 4th
   /// nearest); REF lets an outlier beyond a gap in a curve join the gap's ends as a corner
   /// (docs/algorithm.md "Isolated samples are not corners"; no shared file changes either).
+  /// And after the loop no curve ends in an isolated point or passes one on a detour
+  /// (docs/algorithm.md "Isolated samples off the curves").
   /// false: REF's rules (for comparison).
   bool remove_fit_outliers = true;
   /// Do not let a linked open end take a larger fit that conforms only by reaching over another

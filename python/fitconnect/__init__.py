@@ -166,7 +166,8 @@ def reconstruct(
             program does, instead of removing it as an outlier: it may conform, link and cut the
             curve beside it, or grow into a curve of outliers; and let an isolated point (its
             nearest neighbour more than 4 times its neighbours' spacing away) become a sharp
-            corner, joining the ends of a gap in a curve through it. For comparisons with REF:
+            corner, joining the ends of a gap in a curve through it, the end of an open curve or
+            a detour of a curve. For comparisons with REF:
             the same result on the paper's data; beside 1 % outliers a dense curve loses about a
             quarter of its samples.
         ref_end_fits: let a linked open curve end take a larger fit that conforms only by
