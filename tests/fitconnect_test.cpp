@@ -891,6 +891,32 @@ bool isolated_by_brute_force(const std::vector<Point>& pts, std::uint32_t p) {
   return spacing[4] > 0 && near[0].first > 4 * spacing[4];
 }
 
+/// A shape sampled with 5 % outliers in its box, reconstructed by our rules and by REF's
+/// (Options::remove_fit_outliers off), both checked for the manifold guarantees.
+struct OutlierRun {
+  SampleSet set;
+  Result ours, ref;
+};
+OutlierRun run_with_outliers(ShapeKind kind, std::size_t count, const char* noise, std::uint64_t seed) {
+  ShapeSpec spec;
+  spec.kind = kind;
+  SampleOptions sampling;
+  sampling.count = count;
+  sampling.noise = parse_amount(noise);
+  sampling.outliers = 0.05;
+  sampling.seed = seed;
+  OutlierRun run;
+  run.set = sample_truth(make_shape(spec), sampling);
+  Options ref;
+  ref.remove_fit_outliers = false;
+  run.ours = reconstruct(run.set.points);
+  run.ref = reconstruct(run.set.points, ref);
+  const std::string at = to_string(kind) + " seed " + std::to_string(seed);
+  EXPECT_EQ(check_manifold(run.ours, run.set.points.size()), "") << at;
+  EXPECT_EQ(check_manifold(run.ref, run.set.points.size()), "") << at;
+  return run;
+}
+
 // Outliers spread over the box of a noisy closed curve (5 %, the curve moved by up to 1 % of the
 // box's diagonal). Where a gap opens in the curve, an outlier beyond it can take the two ends as
 // the runs of a sharp corner (§4.3: they leave its neighbourhood disc less than 60 degrees
@@ -901,22 +927,10 @@ TEST(FitConnect, IsolatedOutliersAreNotSharpCorners) {
   std::size_t ref_isolated_corners = 0, ref_outlier_corners = 0, outliers_on_curves = 0,
               ref_outliers_on_curves = 0;
   for (ShapeKind kind : {ShapeKind::circle, ShapeKind::ellipse}) {
-    ShapeSpec spec;
-    spec.kind = kind;
-    const GroundTruth truth = make_shape(spec);
     for (std::uint64_t seed = 1; seed <= 8; ++seed) {
-      SampleOptions sampling;
-      sampling.count = 2000;
-      sampling.noise = parse_amount("0.01diag");
-      sampling.outliers = 0.05;
-      sampling.seed = seed;
-      const SampleSet set = sample_truth(truth, sampling);
-      Options ref;
-      ref.remove_fit_outliers = false;
-      const Result r = reconstruct(set.points), r_ref = reconstruct(set.points, ref);
-      const std::string at = to_string(kind) + " seed " + std::to_string(seed);
-      ASSERT_EQ(check_manifold(r, set.points.size()), "") << at;
-      ASSERT_EQ(check_manifold(r_ref, set.points.size()), "") << at;
+      const OutlierRun run = run_with_outliers(kind, 2000, "0.01diag", seed);
+      const SampleSet& set = run.set;
+      const Result &r = run.ours, &r_ref = run.ref;
       auto count = [&](const Result& res, std::size_t& isolated, std::size_t& outlier, std::size_t& on) {
         for (std::uint32_t i = 0; i < set.points.size(); ++i) {
           const bool is_outlier = set.curve[i] == CurveMatch::none;
@@ -947,22 +961,11 @@ TEST(FitConnect, IsolatedOutliersAreNotSharpCorners) {
 TEST(FitConnect, OpenCurvesDoNotEndInIsolatedOutliers) {
   std::size_t ends = 0, isolated_ends = 0, ref_isolated_ends = 0, detours = 0;
   for (ShapeKind kind : {ShapeKind::sine, ShapeKind::spiral}) {
-    ShapeSpec spec;
-    spec.kind = kind;
-    const GroundTruth truth = make_shape(spec);
     for (std::uint64_t seed = 1; seed <= 8; ++seed) {
-      SampleOptions sampling;
-      sampling.count = kind == ShapeKind::sine ? 1000 : 3000;
-      sampling.noise = parse_amount(kind == ShapeKind::sine ? "0.005diag" : "0.003diag");
-      sampling.outliers = 0.05;
-      sampling.seed = seed;
-      const SampleSet set = sample_truth(truth, sampling);
-      Options ref;
-      ref.remove_fit_outliers = false;
-      const Result r = reconstruct(set.points), r_ref = reconstruct(set.points, ref);
-      const std::string at = to_string(kind) + " seed " + std::to_string(seed);
-      ASSERT_EQ(check_manifold(r, set.points.size()), "") << at;
-      ASSERT_EQ(check_manifold(r_ref, set.points.size()), "") << at;
+      const bool sine = kind == ShapeKind::sine;
+      const OutlierRun run = run_with_outliers(kind, sine ? 1000 : 3000, sine ? "0.005diag" : "0.003diag", seed);
+      const SampleSet& set = run.set;
+      const Result &r = run.ours, &r_ref = run.ref;
       auto count_ends = [&](const Result& res, std::size_t& isolated) {
         for (const Curve& c : res.curves) {
           if (c.closed) continue;
