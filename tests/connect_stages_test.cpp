@@ -642,32 +642,45 @@ TEST(IsolatedSample, TheCachedListsGiveTheTreesAnswer) {
 // drop_isolated_detours() (features.h) on a hand-made state: a noise-free line of 20 samples,
 // linked in order, passes on a detour an isolated sample p 10 spacings off it (between samples 9
 // and 10) and ends in another, q, 12 spacings beyond sample 19 on its continuation.
-TEST(IsolatedDetours, ACurveGivesUpADetourAndAnEndThroughIsolatedSamples) {
+struct DetourLine {
+  static constexpr std::uint32_t p = 20, q = 21;
   std::vector<Point> pts;
-  for (int i = 0; i < 20; ++i) pts.push_back({static_cast<double>(i), 0.0});
-  const std::uint32_t p = 20, q = 21;
-  pts.push_back({9.5, 10.0});
-  pts.push_back({31.0, 0.0});
-  NeighborIndex index(pts);
-  ConnectState st(index, make_schedule(Schedule::reference, pts.size(), 10));
-  for (std::uint32_t i = 0; i < pts.size(); ++i) {
-    st.knn[i].grow_to(index, i, pts.size() - 1);
-    st.fit[i] = make_fit(st.points, i, st.knn[i].list());
+  NeighborIndex index;
+  ConnectState st;
+  static std::vector<Point> points() {
+    std::vector<Point> pts;
+    for (int i = 0; i < 20; ++i) pts.push_back({static_cast<double>(i), 0.0});
+    pts.push_back({9.5, 10.0});  // p
+    pts.push_back({31.0, 0.0});  // q
+    return pts;
   }
-  std::vector<std::uint32_t> chain;
-  for (std::uint32_t i = 0; i < 10; ++i) chain.push_back(i);
-  chain.push_back(p);
-  for (std::uint32_t i = 10; i < 20; ++i) chain.push_back(i);
-  chain.push_back(q);
-  for (std::size_t k = 0; k + 1 < chain.size(); ++k) {
-    const std::uint32_t x = chain[k], y = chain[k + 1];
+  DetourLine()
+      : pts(points()), index(pts), st(index, make_schedule(Schedule::reference, pts.size(), 10)) {
+    for (std::uint32_t i = 0; i < pts.size(); ++i) {
+      st.knn[i].grow_to(index, i, pts.size() - 1);
+      st.fit[i] = make_fit(st.points, i, st.knn[i].list());
+    }
+    std::vector<std::uint32_t> chain;
+    for (std::uint32_t i = 0; i < 10; ++i) chain.push_back(i);
+    chain.push_back(p);
+    for (std::uint32_t i = 10; i < 20; ++i) chain.push_back(i);
+    chain.push_back(q);
     auto slot = [&](std::uint32_t at, std::uint32_t other) {
       const int s = st.side_in(at, other);
       return s >= 0 && st.links[at][s] == kNone ? s : st.free_slot(at);
     };
-    st.link(x, slot(x, y), y, slot(y, x));
+    for (std::size_t k = 0; k + 1 < chain.size(); ++k) {
+      const std::uint32_t x = chain[k], y = chain[k + 1];
+      st.link(x, slot(x, y), y, slot(y, x));
+    }
+    for (std::uint32_t x : chain) st.set_state(x, st.degree(x) == 2 ? State::curve : State::terminus);
   }
-  for (std::uint32_t x : chain) st.set_state(x, st.degree(x) == 2 ? State::curve : State::terminus);
+};
+
+TEST(IsolatedDetours, ACurveGivesUpADetourAndAnEndThroughIsolatedSamples) {
+  DetourLine line;
+  ConnectState& st = line.st;
+  const std::uint32_t p = DetourLine::p, q = DetourLine::q;
   ASSERT_TRUE(is_isolated_sample(st, p));
   ASSERT_TRUE(is_isolated_sample(st, q));
   EXPECT_EQ(drop_isolated_detours(st), 2u);
@@ -681,6 +694,18 @@ TEST(IsolatedDetours, ACurveGivesUpADetourAndAnEndThroughIsolatedSamples) {
   for (std::uint32_t i = 0; i < 20; ++i) EXPECT_TRUE(is_consistent(st, i)) << i;
   EXPECT_EQ(drop_isolated_detours(st), 0u);  // nothing left to drop
   check_invariants(st, "the test");
+}
+
+// A corner keeps two CURVE partners: beside one, neither the detour nor the end is touched.
+TEST(IsolatedDetours, NothingIsDroppedNextToACorner) {
+  DetourLine line;
+  ConnectState& st = line.st;
+  st.set_state(10, State::corner);  // a partner of the detour point p
+  st.set_state(18, State::corner);  // beyond 19, the partner of the end q
+  EXPECT_EQ(drop_isolated_detours(st), 0u);
+  EXPECT_EQ(st.state[DetourLine::p], State::curve);
+  EXPECT_EQ(st.state[DetourLine::q], State::terminus);
+  EXPECT_GE(st.slot_of(19, DetourLine::q), 0);
 }
 
 // unblock_open_end() (features.h) on a hand-made state: an open end p on a noisy arc of radius 10,

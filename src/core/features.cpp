@@ -423,8 +423,11 @@ std::size_t drop_isolated_end(ConnectState& st, std::uint32_t p) {
   while (true) {
     const int jp = st.links[p][0] != kNone ? 0 : 1;
     const std::uint32_t q = st.links[p][jp];
-    if (st.state[q] == State::corner) return dropped;
     const int jq = st.slot_of(q, p);
+    // A corner keeps two CURVE partners (§4.5 rule 1): neither it nor its partner is cut short.
+    const std::uint32_t beyond = st.links[q][1 - jq];
+    if (st.state[q] == State::corner || (beyond != kNone && st.state[beyond] == State::corner))
+      return dropped;
     st.links[p][jp] = kNone;
     st.links[q][jq] = kNone;
     if (st.degree(q) == 1 && !is_consistent(st, q)) {

@@ -154,8 +154,8 @@ inline constexpr std::size_t kIsolationSpacingRank = 4;
 /// detour, a CURVE point whose partners lie closer to each other than half its edges to them,
 /// gives way to an edge between those partners; an isolated TERMINUS is removed, and its
 /// partner becomes the end (or goes too, if it is left without links or is isolated itself).
-/// Only where Condition 4 still holds for the partners; corners and their partners are left
-/// alone. Samples are taken in index order, so the result does not depend on threads. Returns
+/// Only where Condition 4 still holds for the partners, and no corner is a partner or loses a
+/// CURVE partner. Samples are taken in index order, so the result does not depend on threads. Returns
 /// how many samples it removed.
 std::size_t drop_isolated_detours(ConnectState& st);
 /// A detour's partners lie closer to each other than this share of its shorter edge.
