@@ -639,6 +639,78 @@ TEST(IsolatedSample, TheCachedListsGiveTheTreesAnswer) {
   EXPECT_LT(isolated, 31u);
 }
 
+// conforms_across_gap() (features.h) on fits made by hand: the end p (sample 39) of a noisy line
+// of spacing 1, whose neighbourhood of 45 reaches a second stretch on its continuation beyond a
+// gap. p's local spacing is 2 (its neighbours' 4th nearest), so beyond a gap of 30 (more than 12
+// times that) its fit conforms only across the gap; beyond a gap of 10 the arc beside p is merely
+// sparse. Nor does the fit of a sample in the middle of the line conform across a gap, nor the
+// end's fit on noise-free samples (exact: such gaps are bridged, as REF and HNN-Crust do).
+TEST(GapFits, AFitConformsAcrossAGapWhereTheArcBesideTheEndIsEmpty) {
+  auto line = [](double gap, double noise) {
+    std::vector<Point> pts;
+    for (int i = 0; i < 40; ++i) pts.push_back({static_cast<double>(i), noise * std::sin(1.7 * i)});
+    for (int i = 0; i < 20; ++i) pts.push_back({39 + gap + i, noise * std::sin(2.3 * i)});
+    return pts;
+  };
+  auto across = [](const std::vector<Point>& pts, std::uint32_t p, std::size_t k) {
+    NeighborIndex index(pts);
+    ConnectState st(index, make_schedule(Schedule::reference, pts.size(), 10));
+    st.knn[p].grow_to(index, p, k);
+    st.fit[p] = make_fit(st.points, p, st.knn[p].list());
+    EXPECT_TRUE(st.fit[p].conforming) << "p " << p << ", k " << k;
+    return conforms_across_gap(st, p);
+  };
+  EXPECT_TRUE(across(line(30, 0.1), 39, 45));
+  EXPECT_FALSE(across(line(10, 0.1), 39, 45));
+  EXPECT_FALSE(across(line(30, 0.1), 20, 30));
+  EXPECT_FALSE(across(line(30, 0.0), 39, 45));
+}
+
+// cut_edges_across_empty_space() (features.h) on a hand-made state: two noisy parallel strokes of
+// 30 samples (spacing 1) 20 apart, linked into one closed loop by two edges across the empty
+// space between their ends, as the loop leaves separate noisy strokes whose ends it joins; and a
+// noisy circle of 40 samples at the spacing of 60, a gap of 21 spacings, linked around.
+// The two joining edges are cut and the strokes' ends become termini; the circle's edge across
+// its gap continues the fits of both its ends and stays, and so does every other edge.
+TEST(EmptyEdges, EdgesJoiningSeparateStrokesAreCutBridgesOfAGapAreNot) {
+  std::vector<Point> pts;
+  for (int i = 0; i < 30; ++i) pts.push_back({static_cast<double>(i), 0.1 * std::sin(1.7 * i)});
+  for (int i = 0; i < 30; ++i) pts.push_back({static_cast<double>(29 - i), 20 + 0.1 * std::sin(2.3 * i)});
+  const auto strokes = static_cast<std::uint32_t>(pts.size());
+  const double r = 60 / (2 * std::numbers::pi);  // spacing 1
+  for (int i = 0; i < 40; ++i) {
+    const double t = 2 * std::numbers::pi * i / 60, dr = 0.1 * std::sin(1.3 * i);
+    pts.push_back({100 + (r + dr) * std::cos(t), (r + dr) * std::sin(t)});
+  }
+  NeighborIndex index(pts);
+  ConnectState st(index, make_schedule(Schedule::reference, pts.size(), 10));
+  auto loop = [&](std::uint32_t first, std::uint32_t count) {
+    for (std::uint32_t i = 0; i < count; ++i) {
+      const std::uint32_t p = first + i, q = first + (i + 1) % count;
+      st.link(p, st.free_slot(p), q, st.free_slot(q));
+    }
+    for (std::uint32_t i = 0; i < count; ++i) {
+      const std::uint32_t p = first + i;
+      st.knn[p].grow_to(index, p, 8);
+      st.fit[p] = make_fit(st.points, p, st.knn[p].list());
+      st.set_state(p, State::curve);
+    }
+  };
+  loop(0, strokes);
+  loop(strokes, static_cast<std::uint32_t>(pts.size()) - strokes);
+  EXPECT_EQ(cut_edges_across_empty_space(st), 2u);
+  for (std::uint32_t end : {0u, 29u, 30u, 59u}) {
+    EXPECT_EQ(st.state[end], State::terminus) << end;
+    EXPECT_EQ(st.degree(end), 1) << end;
+  }
+  EXPECT_LT(st.slot_of(29, 30), 0);  // the joining edges are gone
+  EXPECT_LT(st.slot_of(59, 0), 0);
+  EXPECT_GE(st.slot_of(strokes, static_cast<std::uint32_t>(pts.size()) - 1), 0);  // the bridge
+  for (std::uint32_t p = strokes; p < pts.size(); ++p) EXPECT_EQ(st.degree(p), 2) << p;
+  EXPECT_EQ(cut_edges_across_empty_space(st), 0u);  // nothing left to cut
+  check_invariants(st, "the test");
+}
+
 // drop_isolated_detours() (features.h) on a hand-made state: a noise-free line of 20 samples,
 // linked in order, passes on a detour an isolated sample p 10 spacings off it (between samples 9
 // and 10) and ends in another, q, 12 spacings beyond sample 19 on its continuation.

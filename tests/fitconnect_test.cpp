@@ -389,6 +389,49 @@ TEST(FitConnect, AnOpenArcBesideANoisyClosedCurveIsNotJoinedIntoIt) {
   }
 }
 
+// Two separate noisy strokes: parallel arcs of 120 samples (spacing 1, radius 100), 20 or 40
+// spacings apart, with noise of a third of the spacing. The loop joins their ends, by corners or
+// by ends that link across, into one closed curve whose edges cross the empty space between the
+// strokes (REF's rules, Options::reject_noisier_end_fits = false: on all 20 inputs); those edges
+// are cut after the loop now (docs/algorithm.md "Edges across empty space"), and each stroke is an
+// open curve of its own samples (19 of 20 inputs with 90 % of them or more; measured 19).
+TEST(FitConnect, SeparateNoisyStrokesAreNotJoinedAcrossEmptySpace) {
+  Options ref;
+  ref.reject_noisier_end_fits = false;
+  int apart = 0, joined_ref = 0;
+  for (double separation : {20.0, 40.0}) {
+    for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+      std::vector<Point> pts = arc(120, 100.0, -std::numbers::pi / 2 - 0.6, -std::numbers::pi / 2 + 0.6, {0, 100});
+      const std::vector<Point> first = pts;
+      for (const Point& q : first) pts.push_back({q.x, q.y + separation});
+      add_noise(pts, 1.0 / 3.0, seed);
+      const auto order = shuffle_order(pts.size(), seed);
+      const auto input = shuffled(pts, seed);
+      const Result r = reconstruct(input, Options{}), r_ref = reconstruct(input, ref);
+      const std::string at = "separation " + std::to_string(separation) + ", seed " + std::to_string(seed);
+      ASSERT_EQ(check_manifold(r, input.size()), "") << at;
+      // Which stroke each curve's samples come from: no curve holds samples of both.
+      auto strokes_of = [&](const Result& x, int& whole) {
+        bool mixed = false;
+        whole = 0;
+        for (const Curve& c : x.curves) {
+          std::set<bool> from;
+          for (std::uint32_t i : c.indices) from.insert(order[i] < 120);
+          mixed |= from.size() > 1;
+          whole += from.size() == 1 && !c.closed && c.indices.size() >= 108;
+        }
+        return mixed;
+      };
+      int whole = 0, whole_ref = 0;
+      EXPECT_FALSE(strokes_of(r, whole)) << at;
+      apart += whole == 2;
+      joined_ref += strokes_of(r_ref, whole_ref);
+    }
+  }
+  EXPECT_GE(apart, 18) << apart << " of 20 with both strokes whole, " << joined_ref << " joined with REF's rules";
+  EXPECT_GE(joined_ref, 16) << apart << " of 20 with both strokes whole, " << joined_ref << " joined with REF's rules";
+}
+
 // Options::spare_clean_curves on noise-free T-junctions (tests/shapes.h: a bar of two samples in
 // three, a stem meeting its middle, random positions). Under REF's purges an open end near the
 // junction grows its fit over the other branch, conforms and cuts it, new ends form, and the

@@ -89,8 +89,14 @@ struct Options {
   /// more (or than 3 x 5 % of that fit's reach, on noise-free samples). REF takes it, and its
   /// rule F6 then cuts the curve reached (docs/algorithm.md "Noisier fits of open ends": an open
   /// arc beside a closed curve joined into it, bot.txt's neck shortcut). Of the 29 shared files
-  /// only bot changes, towards REF's output count (43 -> 60 vertices, REF 62).
-  /// false: REF's rule (for comparison).
+  /// only bot changes, towards REF's output count (43 -> 60 vertices, REF 62). Nor a fit that
+  /// conforms only across a gap: on one side its nearest fitted point more than 12 local
+  /// spacings away, on samples that are not noise-free (docs/algorithm.md "Fits across a gap").
+  /// And after the loop, cut the edges that cross empty space (a point along them more than 3
+  /// local spacings from every sample) unless they continue the fits of both their ends: they
+  /// join the ends of separate curves (docs/algorithm.md "Edges across empty space"). Neither
+  /// changes a shared file.
+  /// false: REF's rules (for comparison).
   bool reject_noisier_end_fits = true;
   /// Spare clean curves from fits that are not clean: where rule F6 would cut a curve point whose
   /// own fit is clean (6 points or more, none farther from it than 1e-3 of its reach) for a

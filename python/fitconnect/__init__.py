@@ -172,10 +172,13 @@ def reconstruct(
             quarter of its samples.
         ref_end_fits: let a linked open curve end take a larger fit that conforms only by
             reaching over another stretch of curve (32 points or more, 4 of them more than 3
-            times as far off as the noise of its last conforming fit), as the authors' program
-            does: the end then links into that curve and cuts it (an open arc beside a closed
-            curve is joined into it). For comparisons with REF: of the paper's 29 files only
-            bot.txt changes (43 vertices instead of 60; REF 62).
+            times as far off as the noise of its last conforming fit) or across a gap (its
+            nearest fitted neighbour on one side more than 12 local spacings away), and keep
+            the edges that cross empty space (more than 3 local spacings from every sample)
+            between the ends of separate curves, as the authors' program does: the end then
+            links into that curve and cuts it (an open arc beside a closed curve is joined into
+            it), and separate noisy strokes come out joined. For comparisons with REF: of the
+            paper's 29 files only bot.txt changes (43 vertices instead of 60; REF 62).
         ref_purges: let a fit that is not clean cut a clean stretch of curve (a fit of 6 points
             or more that none leaves by more than 1/1000 of its reach), as the authors' program
             does, let a linked point take such a fit, let a sharp corner beside such a

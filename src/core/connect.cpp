@@ -666,6 +666,11 @@ void visit(ConnectState& st, std::uint32_t p) {
     if (st.reject_noisier_end_fits && old == State::conforming && st.fit[p].conforming &&
         st.degree(p) == 1 && much_noisier_fit(st.points, p, previous, st.fit[p]))
       st.set_state(p, State::nonconforming);
+    // Nor (docs/algorithm.md "Fits across a gap") does a linked end take a fit that conforms
+    // only across a gap beside it: F1 would link it across, F5 and F6 remove and cut beyond.
+    if (st.reject_noisier_end_fits && st.state[p] == State::conforming && st.degree(p) == 1 &&
+        conforms_across_gap(st, p))
+      st.set_state(p, State::nonconforming);
   }
   st.counters.operations += st.fit[p].size();
   // A deviation from REF (docs/algorithm.md "Clean curves"): a linked point does not take a fit

@@ -359,13 +359,17 @@ bool segments_intersect(Point a, Point b, Point c, Point d) {
 
 namespace {
 
-/// is_isolated_sample(), with `nearest(q, k, out)` giving q's first k neighbours (nearest first,
-/// as NeighborIndex::nearest_others()) through `out` and returning how many there are.
+/// The local spacing of p (local_spacing()), with `nearest(q, k, out)` giving q's first k
+/// neighbours (nearest first, as NeighborIndex::nearest_others()) through `out` and returning how
+/// many there are; 0 where p has fewer than kIsolationNeighbours others. Its nearest neighbour
+/// through `nearest_of_p`.
 template <typename Nearest>
-bool isolated(std::span<const Point> pts, std::uint32_t p, Nearest&& nearest) {
+double spacing_around(std::span<const Point> pts, std::uint32_t p, Nearest&& nearest,
+                      std::uint32_t* nearest_of_p = nullptr) {
   std::array<std::uint32_t, kIsolationNeighbours> buffer{};
   const std::span<const std::uint32_t> near = nearest(p, kIsolationNeighbours, buffer);
-  if (near.size() < kIsolationNeighbours) return false;  // too few samples to tell
+  if (near.size() < kIsolationNeighbours) return 0.0;  // too few samples to tell
+  if (nearest_of_p != nullptr) *nearest_of_p = near[0];
   std::array<double, kIsolationNeighbours> spacing{};
   for (std::size_t j = 0; j < near.size(); ++j) {
     std::array<std::uint32_t, kIsolationNeighbours> theirs{};
@@ -374,8 +378,25 @@ bool isolated(std::span<const Point> pts, std::uint32_t p, Nearest&& nearest) {
   }
   const std::size_t m = near.size();
   std::nth_element(spacing.begin(), spacing.begin() + m / 2, spacing.begin() + m);
-  const double median = spacing[m / 2];
-  return median > 0.0 && distance(pts[p], pts[near[0]]) > kIsolationRatio * median;
+  return spacing[m / 2];
+}
+
+/// is_isolated_sample() for a `nearest` as spacing_around() takes it.
+template <typename Nearest>
+bool isolated(std::span<const Point> pts, std::uint32_t p, Nearest&& nearest) {
+  std::uint32_t first = 0;
+  const double median = spacing_around(pts, p, nearest, &first);
+  return median > 0.0 && distance(pts[p], pts[first]) > kIsolationRatio * median;
+}
+
+/// `nearest` for spacing_around() from the lists cached in K (every sample's first kPrefetched,
+/// prefetch_neighbours()), which spare the tree queries: the same lists, in the same order.
+auto cached_nearest(const ConnectState& st) {
+  return [&st](std::uint32_t q, std::size_t k, std::span<std::uint32_t> out) {
+    const auto cached = st.knn[q].cached();
+    if (cached.size() >= k) return cached.first(k);
+    return std::span<const std::uint32_t>(out.data(), st.index.nearest_others(q, k, out.first(k)));
+  };
 }
 
 }  // namespace
@@ -387,13 +408,32 @@ bool is_isolated_sample(const NeighborIndex& index, std::uint32_t p) {
 }
 
 bool is_isolated_sample(const ConnectState& st, std::uint32_t p) {
-  // The lists cached in K (every sample's first kPrefetched, prefetch_neighbours()) spare the
-  // tree queries: the same lists, in the same order.
-  return isolated(st.points, p, [&](std::uint32_t q, std::size_t k, std::span<std::uint32_t> out) {
-    const auto cached = st.knn[q].cached();
-    if (cached.size() >= k) return cached.first(k);
-    return std::span<const std::uint32_t>(out.data(), st.index.nearest_others(q, k, out.first(k)));
-  });
+  return isolated(st.points, p, cached_nearest(st));
+}
+
+double local_spacing(const ConnectState& st, std::uint32_t p) {
+  return spacing_around(st.points, p, cached_nearest(st));
+}
+
+bool conforms_across_gap(const ConnectState& st, std::uint32_t p) {
+  const PointFit& f = st.fit[p];
+  if (!f.conforming || f.side[0].empty() || f.side[1].empty() || st.knn[p].size() == 0) return false;
+  const Point o = st.points[p];
+  const auto squared = [&](std::uint32_t q) { const Point d = st.points[q] - o; return dot(d, d); };
+  // The nearest fitted point on a side is no farther than the first along the arc, and p's
+  // nearest neighbour no farther than either: two cheap tests settle nearly every fit.
+  const double limit2 = kGapRatio * kGapRatio * squared(st.knn[p][0]);
+  double spacing = -1.0;  // measured once, where needed
+  for (int i = 0; i < 2; ++i) {
+    if (squared(f.side[i][0]) <= limit2) continue;
+    double nearest2 = std::numeric_limits<double>::infinity();
+    for (std::uint32_t q : f.side[i]) nearest2 = std::min(nearest2, squared(q));
+    if (nearest2 <= limit2) continue;
+    if (spacing < 0.0) spacing = local_spacing(st, p);
+    if (spacing > 0.0 && nearest2 > kGapRatio * kGapRatio * spacing * spacing)
+      return !is_exact_fit(f, st.points, p);
+  }
+  return false;
 }
 
 namespace {
@@ -464,6 +504,75 @@ std::size_t drop_isolated_detours(ConnectState& st) {
     }
   }
   return dropped;
+}
+
+namespace {
+
+/// Whether the edge p-q crosses empty space: it is longer than 2 kEmptyEdgeFactor times the
+/// larger local spacing s of its ends, and some point along it lies farther than
+/// kEmptyEdgeFactor s from every sample (tested every s / 2), and it does not continue the fits
+/// of both ends (is_fit_continued()).
+bool crosses_empty_space(const ConnectState& st, std::uint32_t p, std::uint32_t q);
+
+/// Whether each end of the edge p-q lies on the other's fitted circle (or line), within
+/// kEmptyEdgeFitFactor times that fit's noise extent or the local spacing: the bridge of a gap
+/// in the sampling of one curve. Never for a corner, whose edges leave its fit by definition.
+bool is_fit_continued(const ConnectState& st, std::uint32_t p, std::uint32_t q, double sp, double sq) {
+  const auto close_to_fit = [&](std::uint32_t a, std::uint32_t b, double spacing) {
+    const PointFit& f = st.fit[a];
+    if (st.state[a] == State::corner || !f.exists()) return false;
+    const double noise = std::max(std::abs(f.circle.residual(st.points[a])),
+                                  residuals(f.circle, st.points, f.side.all()).max_abs);
+    return std::abs(f.circle.residual(st.points[b])) <= std::max(kEmptyEdgeFitFactor * noise, spacing);
+  };
+  return close_to_fit(p, q, sp) && close_to_fit(q, p, sq);
+}
+
+bool crosses_empty_space(const ConnectState& st, std::uint32_t p, std::uint32_t q) {
+  const auto pts = st.points;
+  const double length = distance(pts[p], pts[q]);
+  // The nearest neighbour first (cached in K): most edges are no longer than a few of it.
+  const auto nearest_distance = [&](std::uint32_t a) {
+    return st.knn[a].size() > 0 ? distance(pts[a], pts[st.knn[a][0]]) : 0.0;
+  };
+  if (length <= 2.0 * kEmptyEdgeFactor * std::max(nearest_distance(p), nearest_distance(q))) return false;
+  const double sp = local_spacing(st, p), sq = local_spacing(st, q), s = std::max(sp, sq);
+  if (s <= 0.0 || length <= 2.0 * kEmptyEdgeFactor * s) return false;
+  const double limit2 = kEmptyEdgeFactor * kEmptyEdgeFactor * s * s;
+  const auto steps = static_cast<std::size_t>(std::ceil(length / (0.5 * s)));
+  bool empty = false;
+  for (std::size_t j = 1; j < steps && !empty; ++j) {
+    const double t = static_cast<double>(j) / static_cast<double>(steps);
+    const Point x = pts[p] + t * (pts[q] - pts[p]);
+    const std::vector<std::uint32_t> nearest = st.index.nearest(x, 1);
+    if (nearest.empty()) return false;
+    const Point d = pts[nearest[0]] - x;
+    empty = dot(d, d) > limit2;
+  }
+  return empty && !is_fit_continued(st, p, q, sp, sq);
+}
+
+}  // namespace
+
+std::size_t cut_edges_across_empty_space(ConnectState& st) {
+  // Decided on the state the loop left, then cut: the result does not depend on the order.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> cuts;
+  for (std::uint32_t p = 0; p < st.size(); ++p)
+    for (std::uint32_t q : st.links[p])
+      if (q != kNone && p < q && crosses_empty_space(st, p, q)) cuts.emplace_back(p, q);
+  for (const auto& [p, q] : cuts) {
+    st.links[p][st.slot_of(p, q)] = kNone;
+    st.links[q][st.slot_of(q, p)] = kNone;
+  }
+  // An end left with one link is a TERMINUS (a corner too: it has lost one of its runs); one
+  // left with none is no curve.
+  for (const auto& [p, q] : cuts)
+    for (std::uint32_t x : {p, q}) {
+      const int deg = st.degree(x);
+      if (deg == 1 && st.state[x] != State::terminus) st.set_state(x, State::terminus);
+      if (deg == 0 && st.state[x] != State::removed) st.set_state(x, State::removed);
+    }
+  return cuts.size();
 }
 
 bool try_sharp_corner(ConnectState& st, std::uint32_t p) {

@@ -149,6 +149,24 @@ inline constexpr double kIsolationRatio = 4.0;
 inline constexpr std::size_t kIsolationNeighbours = 8;
 inline constexpr std::size_t kIsolationSpacingRank = 4;
 
+/// The local spacing of sample p, as is_isolated_sample() measures it: the median, over p's
+/// kIsolationNeighbours nearest samples, of each one's distance to its own
+/// kIsolationSpacingRank-th nearest (0 where there are too few samples to tell).
+double local_spacing(const ConnectState& st, std::uint32_t p);
+
+/// Whether p's fit conforms only across a gap (Options::reject_noisier_end_fits; a deviation from
+/// REF, docs/algorithm.md "Fits across a gap"): it conforms, but on one side the nearest fitted
+/// point lies more than kGapRatio times farther from p than p's local spacing (local_spacing())
+/// and than p's nearest neighbour, and the fit is not exact (is_exact_fit(): noise-free samples,
+/// whose gaps are bridged as REF and HNN-Crust bridge them). Condition 3 is a betweenness test:
+/// the end of a sampled stretch passes it as soon as its neighbourhood reaches a sample beyond
+/// the gap, on another curve or farther along its own; F1 then links p across the gap, or F5 and
+/// F6 remove and cut what its fit holds. On a sampled curve (§3) the arc beside p is not empty.
+bool conforms_across_gap(const ConnectState& st, std::uint32_t p);
+/// None of the shared files changes at 8, 10 or 12 (the noisy bench circle of 2·10^4 does at 6);
+/// on 93 lightly noisy samplings of the shared drawings 12 did best (docs/algorithm.md).
+inline constexpr double kGapRatio = 12.0;
+
 /// After the visit loop (Options::remove_fit_outliers; docs/algorithm.md "Isolated samples off
 /// the curves"): an isolated sample (is_isolated_sample()) that the curves pass through on a
 /// detour, a CURVE point whose partners lie closer to each other than half its edges to them,
@@ -160,6 +178,19 @@ inline constexpr std::size_t kIsolationSpacingRank = 4;
 std::size_t drop_isolated_detours(ConnectState& st);
 /// A detour's partners lie closer to each other than this share of its shorter edge.
 inline constexpr double kDetourSpan = 0.5;
+
+/// After the visit loop (Options::reject_noisier_end_fits; a deviation from REF, docs/algorithm.md
+/// "Edges across empty space"): cuts every edge that crosses empty space, one longer than 2
+/// kEmptyEdgeFactor times the larger local spacing s of its ends (local_spacing()) along which
+/// some point lies farther than kEmptyEdgeFactor s from every sample, unless it continues the
+/// fits of both ends (each end within kEmptyEdgeFitFactor times the other's noise extent, or s,
+/// of the other's circle or line: the bridge of a gap in the sampling of one curve; never at a
+/// corner). Such edges join the ends of separate curves: a denoised edge passes along the samples
+/// it stands for. An end left with one link becomes a TERMINUS, one with none is REMOVED. Returns
+/// how many edges it cut.
+std::size_t cut_edges_across_empty_space(ConnectState& st);
+inline constexpr double kEmptyEdgeFactor = 3.0;
+inline constexpr double kEmptyEdgeFitFactor = 3.0;
 
 /// Closed-segment intersection (touching counts; parallel segments only if collinear and
 /// overlapping — the fix of REF's test, ALGORITHM.md §6.2 step 4).

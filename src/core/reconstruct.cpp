@@ -132,6 +132,9 @@ Connection run_fitconnect(const NeighborIndex& index, const SpatialOrder& order,
   // Isolated samples the curves pass on detours or end in (docs/algorithm.md "Isolated samples off
   // the curves"): after the loop, so the run is REF's.
   if (st.remove_fit_outliers) drop_isolated_detours(st);
+  // Edges that join separate curves across empty space (docs/algorithm.md "Edges across empty
+  // space"), after the loop too.
+  if (st.reject_noisier_end_fits) cut_edges_across_empty_space(st);
   check_invariants(st, "reconstruction");
   stats.passes = tile_phase.passes + st.pending->passes() - (st.counters.stalled ? 1 : 0);
   stats.visits = st.counters.visits;
