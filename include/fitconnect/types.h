@@ -93,7 +93,7 @@ struct Options {
   /// conforms only across a gap: on one side its nearest fitted point more than 12 local
   /// spacings away, on samples that are not noise-free (docs/algorithm.md "Fits across a gap").
   /// And after the loop, cut the edges that cross empty space (a point along them more than 3
-  /// local spacings from every sample) unless they continue the fits of both their ends: they
+  /// sample spacings from every sample) unless they continue the fits of both their ends: they
   /// join the ends of separate curves (docs/algorithm.md "Edges across empty space"). Neither
   /// changes a shared file.
   /// false: REF's rules (for comparison).

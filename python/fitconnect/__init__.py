@@ -174,7 +174,7 @@ def reconstruct(
             reaching over another stretch of curve (32 points or more, 4 of them more than 3
             times as far off as the noise of its last conforming fit) or across a gap (its
             nearest fitted neighbour on one side more than 12 local spacings away), and keep
-            the edges that cross empty space (more than 3 local spacings from every sample)
+            the edges that cross empty space (more than 3 sample spacings from every sample)
             between the ends of separate curves, as the authors' program does: the end then
             links into that curve and cuts it (an open arc beside a closed curve is joined into
             it), and separate noisy strokes come out joined. For comparisons with REF: of the

@@ -508,35 +508,36 @@ std::size_t drop_isolated_detours(ConnectState& st) {
 
 namespace {
 
-/// Whether the edge p-q crosses empty space: it is longer than 2 kEmptyEdgeFactor times the
-/// larger local spacing s of its ends, and some point along it lies farther than
-/// kEmptyEdgeFactor s from every sample (tested every s / 2), and it does not continue the fits
-/// of both ends (is_fit_continued()).
-bool crosses_empty_space(const ConnectState& st, std::uint32_t p, std::uint32_t q);
+/// The distance from sample a to its second nearest (about the spacing along a curve, twice it
+/// at an open end), from the cached K, else 0.
+double second_nearest_distance(const ConnectState& st, std::uint32_t a) {
+  const auto cached = st.knn[a].cached();
+  return cached.size() >= 2 ? distance(st.points[a], st.points[cached[1]]) : 0.0;
+}
 
 /// Whether each end of the edge p-q lies on the other's fitted circle (or line), within
-/// kEmptyEdgeFitFactor times that fit's noise extent or the local spacing: the bridge of a gap
-/// in the sampling of one curve. Never for a corner, whose edges leave its fit by definition.
-bool is_fit_continued(const ConnectState& st, std::uint32_t p, std::uint32_t q, double sp, double sq) {
-  const auto close_to_fit = [&](std::uint32_t a, std::uint32_t b, double spacing) {
+/// kEmptyEdgeFitFactor times that fit's noise extent or the spacing s: the bridge of a gap in
+/// the sampling of one curve. Never for a corner, whose edges leave its fit by definition.
+bool is_fit_continued(const ConnectState& st, std::uint32_t p, std::uint32_t q, double s) {
+  const auto close_to_fit = [&](std::uint32_t a, std::uint32_t b) {
     const PointFit& f = st.fit[a];
     if (st.state[a] == State::corner || !f.exists()) return false;
     const double noise = std::max(std::abs(f.circle.residual(st.points[a])),
                                   residuals(f.circle, st.points, f.side.all()).max_abs);
-    return std::abs(f.circle.residual(st.points[b])) <= std::max(kEmptyEdgeFitFactor * noise, spacing);
+    return std::abs(f.circle.residual(st.points[b])) <= std::max(kEmptyEdgeFitFactor * noise, s);
   };
-  return close_to_fit(p, q, sp) && close_to_fit(q, p, sq);
+  return close_to_fit(p, q) && close_to_fit(q, p);
 }
 
+/// Whether the edge p-q crosses empty space: it is longer than 2 kEmptyEdgeFactor times the
+/// spacing s of its ends (the larger of their distances to their 2nd nearest), some point along
+/// it (tested every s / 2) lies farther than kEmptyEdgeFactor s from every sample, and it does
+/// not continue the fits of both ends (is_fit_continued()).
 bool crosses_empty_space(const ConnectState& st, std::uint32_t p, std::uint32_t q) {
   const auto pts = st.points;
   const double length = distance(pts[p], pts[q]);
-  // The nearest neighbour first (cached in K): most edges are no longer than a few of it.
-  const auto nearest_distance = [&](std::uint32_t a) {
-    return st.knn[a].size() > 0 ? distance(pts[a], pts[st.knn[a][0]]) : 0.0;
-  };
-  if (length <= 2.0 * kEmptyEdgeFactor * std::max(nearest_distance(p), nearest_distance(q))) return false;
-  const double sp = local_spacing(st, p), sq = local_spacing(st, q), s = std::max(sp, sq);
+  // Two reads of the cached K per edge: the pass costs 2 % of a noise-free circle of 10^6.
+  const double s = std::max(second_nearest_distance(st, p), second_nearest_distance(st, q));
   if (s <= 0.0 || length <= 2.0 * kEmptyEdgeFactor * s) return false;
   const double limit2 = kEmptyEdgeFactor * kEmptyEdgeFactor * s * s;
   const auto steps = static_cast<std::size_t>(std::ceil(length / (0.5 * s)));
@@ -544,12 +545,10 @@ bool crosses_empty_space(const ConnectState& st, std::uint32_t p, std::uint32_t 
   for (std::size_t j = 1; j < steps && !empty; ++j) {
     const double t = static_cast<double>(j) / static_cast<double>(steps);
     const Point x = pts[p] + t * (pts[q] - pts[p]);
-    const std::vector<std::uint32_t> nearest = st.index.nearest(x, 1);
-    if (nearest.empty()) return false;
-    const Point d = pts[nearest[0]] - x;
+    const Point d = pts[st.index.nearest_one(x)] - x;
     empty = dot(d, d) > limit2;
   }
-  return empty && !is_fit_continued(st, p, q, sp, sq);
+  return empty && !is_fit_continued(st, p, q, s);
 }
 
 }  // namespace

@@ -181,14 +181,15 @@ inline constexpr double kDetourSpan = 0.5;
 
 /// After the visit loop (Options::reject_noisier_end_fits; a deviation from REF, docs/algorithm.md
 /// "Edges across empty space"): cuts every edge that crosses empty space, one longer than 2
-/// kEmptyEdgeFactor times the larger local spacing s of its ends (local_spacing()) along which
-/// some point lies farther than kEmptyEdgeFactor s from every sample, unless it continues the
-/// fits of both ends (each end within kEmptyEdgeFitFactor times the other's noise extent, or s,
-/// of the other's circle or line: the bridge of a gap in the sampling of one curve; never at a
-/// corner). Such edges join the ends of separate curves: a denoised edge passes along the samples
-/// it stands for. An end left with one link becomes a TERMINUS, one with none is REMOVED. Returns
-/// how many edges it cut.
+/// kEmptyEdgeFactor times the spacing s of its ends (the larger of their distances to their 2nd
+/// nearest sample) along which some point lies farther than kEmptyEdgeFactor s from every sample,
+/// unless it continues the fits of both ends (each end within kEmptyEdgeFitFactor times the
+/// other's noise extent, or s, of the other's circle or line: the bridge of a gap in the sampling
+/// of one curve; never at a corner). Such edges join the ends of separate curves: a denoised edge
+/// passes along the samples it stands for. An end left with one link becomes a TERMINUS, one with
+/// none is REMOVED. Returns how many edges it cut.
 std::size_t cut_edges_across_empty_space(ConnectState& st);
+/// None of the shared files loses an edge at 2 or 3; the measured gains are at 3.
 inline constexpr double kEmptyEdgeFactor = 3.0;
 inline constexpr double kEmptyEdgeFitFactor = 3.0;
 

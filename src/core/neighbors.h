@@ -43,6 +43,14 @@ class NeighborIndex {
                                                           double radius_hint = 0.0,
                                                           double radius_step = 0.0) const;
 
+  /// The sample nearest to `query` (the smallest index on ties), without allocating; the index
+  /// must not be empty.
+  [[nodiscard]] std::uint32_t nearest_one(Point query) const {
+    std::uint32_t out = 0;
+    nearest_small(query, 1, &out);
+    return out;
+  }
+
   /// nearest_others() for k < kSmallQuery, written to `out` without allocating: the first
   /// min(k, N - 1, out.size()) of that list; returns how many were written.
   static constexpr std::size_t kSmallQuery = 64;
