@@ -711,6 +711,31 @@ TEST(EmptyEdges, EdgesJoiningSeparateStrokesAreCutBridgesOfAGapAreNot) {
   check_invariants(st, "the test");
 }
 
+// The same pass where the ends' spacing is astronomically smaller than the edge: two clusters of
+// four near-duplicate samples (1e-200 apart) at distance 1, linked through the edge between
+// them. The test of empty space along the edge would take 1e200 steps at half the spacing (a
+// fuzzer's input, now in fuzz/corpus/reconstruct, asked 2e291, whose conversion to a count
+// UBSan flagged); it takes at most kEmptyEdgeSteps, still finds the middle of the edge far from
+// every sample, and cuts it.
+TEST(EmptyEdges, AnEdgeBetweenTightClustersIsJudgedInBoundedSteps) {
+  std::vector<Point> pts;
+  for (double cx : {0.0, 1.0})
+    for (int i = 0; i < 4; ++i) pts.push_back({cx + i * 1e-200, (i % 2) * 1e-200});
+  NeighborIndex index(pts);
+  ConnectState st(index, make_schedule(Schedule::reference, pts.size(), 10));
+  for (std::uint32_t i = 0; i + 1 < pts.size(); ++i) st.link(i, st.free_slot(i), i + 1, st.free_slot(i + 1));
+  for (std::uint32_t p = 0; p < pts.size(); ++p) {
+    st.knn[p].grow_to(index, p, 3);
+    st.fit[p] = make_fit(st.points, p, st.knn[p].list());
+    st.set_state(p, st.degree(p) == 2 ? State::curve : State::terminus);
+  }
+  EXPECT_EQ(cut_edges_across_empty_space(st), 1u);
+  EXPECT_LT(st.slot_of(3, 4), 0);
+  EXPECT_EQ(st.state[3], State::terminus);
+  EXPECT_EQ(st.state[4], State::terminus);
+  check_invariants(st, "the test");
+}
+
 // drop_isolated_detours() (features.h) on a hand-made state: a noise-free line of 20 samples,
 // linked in order, passes on a detour an isolated sample p 10 spacings off it (between samples 9
 // and 10) and ends in another, q, 12 spacings beyond sample 19 on its continuation.

@@ -540,7 +540,12 @@ bool crosses_empty_space(const ConnectState& st, std::uint32_t p, std::uint32_t 
   const double s = std::max(second_nearest_distance(st, p), second_nearest_distance(st, q));
   if (s <= 0.0 || length <= 2.0 * kEmptyEdgeFactor * s) return false;
   const double limit2 = kEmptyEdgeFactor * kEmptyEdgeFactor * s * s;
-  const auto steps = static_cast<std::size_t>(std::ceil(length / (0.5 * s)));
+  // At most kEmptyEdgeSteps tests: ends whose 2nd nearest lies next to them (near-duplicates, a
+  // tight cluster) would ask for astronomically many (a fuzzer's input: 2e291). Coarser steps
+  // can only miss a gap, so such an edge is kept rather than cut.
+  const double wanted = std::ceil(length / (0.5 * s));
+  const auto steps = wanted < static_cast<double>(kEmptyEdgeSteps) ? static_cast<std::size_t>(wanted)
+                                                                    : kEmptyEdgeSteps;
   bool empty = false;
   for (std::size_t j = 1; j < steps && !empty; ++j) {
     const double t = static_cast<double>(j) / static_cast<double>(steps);

@@ -192,6 +192,8 @@ std::size_t cut_edges_across_empty_space(ConnectState& st);
 /// None of the shared files loses an edge at 2 or 3; the measured gains are at 3.
 inline constexpr double kEmptyEdgeFactor = 3.0;
 inline constexpr double kEmptyEdgeFitFactor = 3.0;
+/// The most points along one edge that the test of empty space asks the tree about.
+inline constexpr std::size_t kEmptyEdgeSteps = 4096;
 
 /// Closed-segment intersection (touching counts; parallel segments only if collinear and
 /// overlapping — the fix of REF's test, ALGORITHM.md §6.2 step 4).
