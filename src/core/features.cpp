@@ -100,14 +100,22 @@ bool terminus_by_inconsistency(ConnectState& st, std::uint32_t p, std::uint32_t 
 }
 
 
+namespace {
+
+/// e(p) of ALGORITHM.md §6.5: the largest distance of a fitted point, p included, from p's fit.
+double noise_extent(const PointFit& f, std::span<const Point> points, std::uint32_t p) {
+  return std::max(std::abs(f.circle.residual(points[p])), residuals(f.circle, points, f.side.all()).max_abs);
+}
+
+}  // namespace
+
 bool much_noisier_fit(std::span<const Point> points, std::uint32_t p, const PointFit& before,
                       const PointFit& after) {
   if (after.size() < kNoisierEndFitMinSize || before.size() < kNoisierEndFitMinBefore ||
       !before.exists() || !after.exists())
     return false;
   const auto members = before.side.all();
-  double e_before = std::max(std::abs(before.circle.residual(points[p])),
-                             residuals(before.circle, points, members).max_abs);
+  double e_before = noise_extent(before, points, p);
   // On noise-free samples e(before) is a rounding error: compare with a share of the reach.
   double reach2 = 0.0;
   for (std::uint32_t q : members) {
@@ -522,8 +530,7 @@ bool is_fit_continued(const ConnectState& st, std::uint32_t p, std::uint32_t q, 
   const auto close_to_fit = [&](std::uint32_t a, std::uint32_t b) {
     const PointFit& f = st.fit[a];
     if (st.state[a] == State::corner || !f.exists()) return false;
-    const double noise = std::max(std::abs(f.circle.residual(st.points[a])),
-                                  residuals(f.circle, st.points, f.side.all()).max_abs);
+    const double noise = noise_extent(f, st.points, a);
     return std::abs(f.circle.residual(st.points[b])) <= std::max(kEmptyEdgeFitFactor * noise, s);
   };
   return close_to_fit(p, q) && close_to_fit(q, p);
